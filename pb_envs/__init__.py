@@ -1,0 +1,35 @@
+"""The paper's domains as Gymnasium environments, registered on ``import pb_envs``.
+
+Gymnasium 1.x discovers no plugins, so importing this package is what registers the
+ids. Every env has a string ``entry_point`` (the single env, wrapped by ``TimeLimit``
+at ``max_episode_steps``) and a ``vector_entry_point`` (a native numpy vector env,
+which ``gymnasium.make_vec(id, num_envs=N)`` returns).
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+
+CLASSIC_ENVS = {
+    "CorridorWorld-PB-v0": ("corridor_world", "CorridorWorld", 200),
+    "MountainCar-PB-v0": ("mountain_car", "MountainCar", 2000),
+    "Acrobot-PB-v0": ("acrobot", "Acrobot", 2000),
+}
+
+
+def _register() -> None:
+    for env_id, (module, name, horizon) in CLASSIC_ENVS.items():
+        if env_id in gym.registry:
+            continue
+        gym.register(
+            id=env_id,
+            entry_point=f"pb_envs.{module}:{name}Env",
+            vector_entry_point=f"pb_envs.{module}:{name}VectorEnv",
+            max_episode_steps=horizon,
+        )
+
+
+_register()
+
+ENV_IDS: tuple[str, ...] = tuple(CLASSIC_ENVS)
+"""Every id this package registers, in the order the leaderboard shows them."""

@@ -1,0 +1,122 @@
+"""Corridor World as the PolicyBoost authors ran it (``CorridorWorld-PB-v0``); the manual is
+:class:`CorridorWorldEnv`'s docstring."""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar
+
+import numpy as np
+from gymnasium import spaces
+
+from pb_envs.classic import BatchedDynamics, ClassicEnv, ClassicVectorEnv
+
+CORRIDOR_LENGTH = 10.0
+STEP_SIZE = 0.2
+NOISE_SCALE = 0.2
+START_LOW, START_HIGH = 4.0, 6.0
+OBSERVATION_LOW, OBSERVATION_HIGH = -1.0, 11.0
+
+
+class CorridorWorldDynamics(BatchedDynamics):
+    """The batched equations of :class:`CorridorWorldEnv`'s docstring."""
+
+    observation_space = spaces.Box(
+        np.array([OBSERVATION_LOW]), np.array([OBSERVATION_HIGH]), dtype=np.float64
+    )
+    action_space = spaces.Discrete(2)
+    screen_size = (600, 120)
+
+    def sample_starts(self, rng: np.random.Generator, n: int) -> np.ndarray:
+        return rng.uniform(START_LOW, START_HIGH, size=(n, 1))
+
+    def transition(
+        self, states: np.ndarray, actions: np.ndarray, rng: np.random.Generator
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        direction = 2.0 * actions - 1.0
+        noise = rng.standard_normal(len(actions))
+        position = states[:, 0] + STEP_SIZE * direction + NOISE_SCALE * noise
+        terminated = (position <= 0.0) | (position >= CORRIDOR_LENGTH)
+        rewards = np.where(terminated, 0.0, -1.0)
+        return position[:, None], rewards, terminated
+
+    def observe(self, states: np.ndarray) -> np.ndarray:
+        return np.clip(states, OBSERVATION_LOW, OBSERVATION_HIGH)
+
+    def draw(self, surface: Any, state: np.ndarray) -> None:
+        from pb_envs.rendering import import_pygame
+
+        pygame = import_pygame()
+        width, height = self.screen_size
+        margin = 30
+        scale = (width - 2 * margin) / CORRIDOR_LENGTH
+        surface.fill((255, 255, 255))
+        top, bottom = height // 2 - 20, height // 2 + 20
+        pygame.draw.rect(surface, (220, 220, 220), (margin, top, width - 2 * margin, bottom - top))
+        for exit_x in (margin, width - margin):
+            pygame.draw.rect(surface, (0, 160, 0), (exit_x - 4, top - 10, 8, bottom - top + 20))
+        x = margin + float(np.clip(state[0], 0.0, CORRIDOR_LENGTH)) * scale
+        pygame.draw.circle(surface, (30, 60, 200), (x, height // 2), 12)
+
+
+class CorridorWorldEnv(ClassicEnv):
+    """Corridor World, as the PolicyBoost authors ran it (``CorridorWorld-PB-v0``).
+
+    ## Description
+    A one-dimensional corridor [0, 10] with an exit at both ends; the agent starts near
+    the middle and must leave by either exit. From the NPPG paper (Kersting & Driessens
+    2008), as the PolicyBoost authors coded it (spec: ``shared/specs/classic-domains.md``).
+
+    ## Action space
+    ``Discrete(2)``: 0 = move left, 1 = move right.
+
+    ## Observation space
+    ``Box([-1], [11], (1,), float64)``: the position x. Every non-terminal position lies
+    in [0, 10]; the position of the exiting step can overshoot an end by the step's
+    noise, and is reported clipped to [-1, 11]. The clip binds only when the noise draw
+    exceeds 4σ on an exiting step (probability below 3.2e-5 per episode), changes only
+    that terminal observation, and the exit test uses the unclipped position.
+
+    ## Starting state
+    x0 ~ U(4, 6). With ``fixed_start=True`` one start state is drawn per seed and reused
+    by every episode (the authors' protocol, see :mod:`pb_envs.classic`).
+
+    ## Transition
+        x' = x + 0.2·d + 0.2·ε,   d = -1 (left) or +1 (right),   ε ~ N(0, 1)
+
+    ## Reward
+    -1 for every step that does not end the episode, 0 on the step that exits.
+
+    ## Episode end
+    Terminated when x' <= 0 or x' >= 10; truncated after 200 steps (``max_episode_steps``
+    of the registration).
+
+    ## Differences from other versions
+    Gymnasium has no Corridor World. The NPPG paper's corridor is the same task; this is
+    the authors' coding of it (their noise, start range and rewards).
+
+    ## Version history
+    - v0: first version, the authors' semantics.
+    """
+
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 15}
+
+    def __init__(self, render_mode: str | None = None, fixed_start: bool = False):
+        super().__init__(CorridorWorldDynamics(), render_mode=render_mode, fixed_start=fixed_start)
+
+
+class CorridorWorldVectorEnv(ClassicVectorEnv):
+    """``num_envs`` corridors stepped together in numpy; see :class:`CorridorWorldEnv`."""
+
+    metadata: ClassVar[dict[str, Any]] = {**ClassicVectorEnv.metadata, "render_fps": 15}
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        max_episode_steps: int = 200,
+        render_mode: str | None = None,
+        fixed_start: bool = False,
+    ):
+        super().__init__(
+            CorridorWorldDynamics(), num_envs, max_episode_steps,
+            render_mode=render_mode, fixed_start=fixed_start,
+        )
