@@ -211,11 +211,17 @@ class ClassicVectorEnv(VectorEnv):
     def _validated_actions(self, actions: Any) -> np.ndarray:
         array = np.asarray(actions)
         if array.shape != (self.num_envs,) or not np.issubdtype(array.dtype, np.integer):
-            raise invalid_action_error(actions, self.action_space)
+            # The shape and dtype, not the array: a repr of many rows spans many lines.
+            raise ValueError(
+                f"invalid actions of shape {array.shape} and dtype {array.dtype}: expected "
+                f"an integer array of shape ({self.num_envs},) with elements of "
+                f"{self.single_action_space}"
+            )
         bad = (array < 0) | (array >= self.single_action_space.n)
         if bad.any():
+            row = int(np.flatnonzero(bad)[0])
             raise ValueError(
-                f"invalid action {array[bad][0]!r} in row {int(np.flatnonzero(bad)[0])}: "
+                f"invalid action {int(array[row])} in row {row}: "
                 f"expected an element of {self.single_action_space}"
             )
         return array.astype(np.int64, copy=False)
