@@ -1,0 +1,247 @@
+"""The batched Ms. Pac-Man game: state arrays over a batch of games and the tick.
+
+Spec: ``shared/specs/pacman.md``, "Constants" and "One tick, in order". A
+:class:`GameState` holds ``n`` games as numpy arrays; :func:`advance` runs one tick of
+every game with a few fancy-index operations over the batch (no loop over games), so
+the single env (a batch of one) and every row of the vector env follow the same code.
+
+Randomness. Each tick of each game consumes exactly one row of
+``UNIFORMS_PER_TICK`` = 9 draws from U[0, 1), taken in one call from the env's seeded
+generator: column 0 decides the global reversal (< 0.0015), columns 1-4 go to the
+ghost controller (one per ghost), columns 5-8 pick the random fall-back move of each
+ghost. A game therefore replays bit for bit from (seed, actions), whatever the
+controller does.
+
+Where the spec leaves a case open, the engine follows the simulator (v6.2):
+
+- Ms. Pac-Man standing still (no legal request, no legal last direction) forgets her
+  direction: it becomes NEUTRAL, and NEUTRAL then keeps her still until she requests a
+  legal move.
+- A reversal "happens" in a game when the power pill or the 0.0015 draw triggers it
+  and at least one ghost outside the lair has a direction to reverse. A ghost still
+  on the exit node, which has not moved since leaving the lair, has none: on a
+  reversal tick it stays put. If no ghost can reverse, the ghosts make their normal
+  moves.
+- An edible ghost reverses on a reversal tick whatever its speed.
+- Ghosts decide (ask their controller) on junctions and on the exit node before their
+  first move, and only on ticks where they may move.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from pb_envs.pacman.ghosts import GhostController
+from pb_envs.pacman.maze import LEFT, NEUTRAL, OPPOSITE, maze
+from pb_envs.pacman.tables import tables
+
+PILL_SCORE, POWER_PILL_SCORE = 10, 50
+GHOST_SCORE = 200
+LIVES = 3
+EXTRA_LIFE_SCORE = 10_000
+EDIBLE_TIME = 200
+INITIAL_LAIR_TIMES = (40, 60, 80, 100)
+EATEN_LAIR_TIME = 40
+REVERSAL_PROBABILITY = 0.0015
+EAT_DISTANCE = 2
+LEVEL_TICKS = 4000
+MAX_SCORE = 14_400
+N_GHOSTS = 4
+GHOST_NAMES = ("Blinky", "Pinky", "Inky", "Sue")
+UNIFORMS_PER_TICK = 9
+
+
+class GameState:
+    """``n`` games as arrays; row ``i`` of every array is game ``i``.
+
+    Attributes:
+        pacman, pacman_dir: ``(n,)`` Ms. Pac-Man's node and last direction (0..4).
+        ghosts, ghost_dirs: ``(n, 4)`` each ghost's node (the lair node inside the lair)
+            and last direction (NEUTRAL before its first move out of the lair).
+        edible, lair: ``(n, 4)`` remaining edible ticks and lair ticks.
+        pills: ``(n, 225)`` which pills remain; columns follow ``maze().pill_nodes`` and
+            the last column is always False (the target of "no pill on this node").
+        pills_left, score, lives, multiplier, level_tick: ``(n,)`` counters.
+        extra_life_given, game_over: ``(n,)`` flags.
+    """
+
+    FIELDS = (
+        "pacman", "pacman_dir", "ghosts", "ghost_dirs", "edible", "lair", "pills",
+        "pills_left", "score", "lives", "multiplier", "level_tick", "extra_life_given",
+        "game_over",
+    )
+
+    def __init__(self, n: int):
+        m = maze()
+        self.pacman = np.full(n, m.pacman_start, dtype=np.int64)
+        self.pacman_dir = np.full(n, LEFT, dtype=np.int64)
+        self.ghosts = np.full((n, N_GHOSTS), m.lair, dtype=np.int64)
+        self.ghost_dirs = np.full((n, N_GHOSTS), NEUTRAL, dtype=np.int64)
+        self.edible = np.zeros((n, N_GHOSTS), dtype=np.int64)
+        self.lair = np.tile(np.array(INITIAL_LAIR_TIMES, dtype=np.int64), (n, 1))
+        self.pills = np.ones((n, m.n_pills + 1), dtype=np.bool_)
+        self.pills[:, -1] = False
+        self.pills_left = np.full(n, m.n_pills, dtype=np.int64)
+        self.score = np.zeros(n, dtype=np.int64)
+        self.lives = np.full(n, LIVES, dtype=np.int64)
+        self.multiplier = np.ones(n, dtype=np.int64)
+        self.level_tick = np.zeros(n, dtype=np.int64)
+        self.extra_life_given = np.zeros(n, dtype=np.bool_)
+        self.game_over = np.zeros(n, dtype=np.bool_)
+
+    def __len__(self) -> int:
+        return len(self.pacman)
+
+    def take(self, rows: np.ndarray) -> GameState:
+        """A copy of some games (an index array or a bool mask)."""
+        sub = GameState.__new__(GameState)
+        for name in self.FIELDS:
+            setattr(sub, name, getattr(self, name)[rows])
+        return sub
+
+    def put(self, rows: np.ndarray, games: GameState) -> None:
+        """Overwrite some games with ``games`` (as many as ``rows`` selects)."""
+        for name in self.FIELDS:
+            getattr(self, name)[rows] = getattr(games, name)
+
+    def copy(self) -> GameState:
+        return self.take(slice(None))
+
+    @property
+    def terminated(self) -> np.ndarray:
+        """Level cleared (every pill eaten) or game over."""
+        return (self.pills_left == 0) | self.game_over
+
+    @property
+    def truncated(self) -> np.ndarray:
+        """The level clock reached :data:`LEVEL_TICKS` with the episode still running."""
+        return (self.level_tick >= LEVEL_TICKS) & ~self.terminated
+
+
+def _restart_positions(s: GameState, rows: np.ndarray) -> None:
+    """After a lost life: everyone back to the start, the multiplier back to 1."""
+    m = maze()
+    s.pacman[rows] = m.pacman_start
+    s.pacman_dir[rows] = LEFT
+    s.ghosts[rows] = m.lair
+    s.ghost_dirs[rows] = NEUTRAL
+    s.edible[rows] = 0
+    s.lair[rows] = INITIAL_LAIR_TIMES
+    s.multiplier[rows] = 1
+
+
+PILL_VALUE = np.append(np.where(maze().is_power, POWER_PILL_SCORE, PILL_SCORE), 0)
+IS_POWER = np.append(maze().is_power, False)
+GHOST_ORDER = np.arange(N_GHOSTS)
+
+
+def advance(
+    s: GameState,
+    actions: np.ndarray,
+    uniforms: np.ndarray,
+    ghost_controller: GhostController,
+) -> tuple[np.ndarray, np.ndarray]:
+    """One tick of every game in ``s`` (in place), in the spec's order.
+
+    Args:
+        s: the games; every one must still be running.
+        actions: ``(n,)`` Ms. Pac-Man's requested moves in 0..4.
+        uniforms: ``(n, UNIFORMS_PER_TICK)`` U[0, 1) draws (see the module docstring).
+        ghost_controller: see :mod:`pb_envs.pacman.ghosts`.
+
+    Returns:
+        ``(rewards, life_lost)``: the score change and whether a life was lost, ``(n,)``.
+    """
+    m, t = maze(), tables()
+    n = len(s)
+    rows = np.arange(n)
+
+    # 1. Ms. Pac-Man moves.
+    move = t.pacman_move[s.pacman, s.pacman_dir, actions]
+    s.pacman = m.neighbour[s.pacman, move]
+    s.pacman_dir = move.astype(np.int64)
+
+    # 2. Pills and power pills (the dummy last column stands for "no pill here").
+    pill = m.pill_at[s.pacman]
+    eaten = s.pills[rows, pill]
+    s.pills[rows, pill] = False
+    s.pills_left -= eaten
+    rewards = PILL_VALUE[pill] * eaten
+    power = eaten & IS_POWER[pill]
+    outside = s.lair == 0
+    if power.any():
+        s.multiplier[power] = 1
+        s.edible[power] = np.where(outside[power], EDIBLE_TIME, 0)
+
+    # 3. Ghosts: a global reversal, or their normal moves.
+    reversing = (
+        (power | (uniforms[:, 0] < REVERSAL_PROBABILITY))[:, None]
+        & outside
+        & (s.ghost_dirs != NEUTRAL)
+    )
+    reversal = reversing.any(axis=1)
+    movable = outside & ~reversal[:, None] & ((s.edible == 0) | (s.edible % 2 == 1))
+    if movable.any():
+        choice = s.ghost_dirs
+        deciding = movable & (m.is_junction[s.ghosts] | (s.ghost_dirs == NEUTRAL))
+        if deciding.any():
+            asked = np.asarray(ghost_controller(s, deciding, uniforms[:, 1:5]))
+            choice = np.where(deciding, np.clip(asked, 0, NEUTRAL), s.ghost_dirs)
+        resolved = t.ghost_resolve[s.ghosts, s.ghost_dirs, choice]
+        fall_back = movable & (resolved < 0)
+        if fall_back.any():
+            random_move = t.ghost_random_move(s.ghosts, s.ghost_dirs, uniforms[:, 5:9])
+            resolved = np.where(fall_back, random_move, resolved)
+        new_dirs = np.where(movable, resolved, s.ghost_dirs)
+    else:
+        new_dirs = s.ghost_dirs
+    if reversal.any():
+        new_dirs = np.where(reversing, OPPOSITE[s.ghost_dirs], new_dirs)
+    moving = movable | reversing
+    s.ghosts = np.where(moving, m.neighbour[s.ghosts, new_dirs], s.ghosts)
+    s.ghost_dirs = new_dirs.astype(np.int64)
+
+    # 4. Collisions, in ghost order; a lost life ends the checks of that game.
+    hit = m.distance[s.pacman[:, None], s.ghosts] <= EAT_DISTANCE
+    life_lost = np.zeros(n, dtype=np.bool_)
+    if hit.any():
+        is_edible = s.edible > 0
+        killer = hit & ~is_edible
+        life_lost = killer.any(axis=1)
+        first_killer = np.where(life_lost, killer.argmax(axis=1), N_GHOSTS)
+        eat = hit & is_edible & (first_killer[:, None] > GHOST_ORDER)
+        if eat.any():
+            doubling = np.left_shift(1, np.cumsum(eat, axis=1)) // 2
+            rewards = rewards + (GHOST_SCORE * s.multiplier[:, None] * doubling * eat).sum(axis=1)
+            s.multiplier = s.multiplier * 2 ** eat.sum(axis=1)
+            s.ghosts[eat] = m.lair
+            s.ghost_dirs[eat] = NEUTRAL
+            s.edible[eat] = 0
+            s.lair[eat] = EATEN_LAIR_TIME
+        if life_lost.any():
+            s.lives -= life_lost
+            over = life_lost & (s.lives <= 0)
+            s.game_over |= over
+            _restart_positions(s, life_lost & ~over)
+
+    # 5. Timers, skipped in a game that lost a life this tick.
+    running = ~life_lost[:, None]
+    s.edible -= (s.edible > 0) & running
+    in_lair = (s.lair > 0) & running
+    s.lair -= in_lair
+    leaving = in_lair & (s.lair == 0)
+    if leaving.any():
+        s.ghosts[leaving] = m.ghost_exit
+
+    # 6. The extra life, then the clock.
+    s.score += rewards
+    extra = ~s.extra_life_given & (s.score >= EXTRA_LIFE_SCORE) & ~s.game_over
+    s.lives += extra
+    s.extra_life_given |= extra
+    s.level_tick += 1
+    return rewards, life_lost
+
+
+def draw_uniforms(rng: np.random.Generator, n: int) -> np.ndarray:
+    """The random draws of one tick of ``n`` games, in the order the engine uses them."""
+    return rng.random((n, UNIFORMS_PER_TICK))
