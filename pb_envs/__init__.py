@@ -15,6 +15,7 @@ CLASSIC_ENVS = {
     "MountainCar-PB-v0": ("mountain_car", "MountainCar", 2000),
     "Acrobot-PB-v0": ("acrobot", "Acrobot", 2000),
 }
+PACMAN_ID = "PacMan-PB-v0"
 
 
 def _register() -> None:
@@ -26,6 +27,15 @@ def _register() -> None:
             entry_point=f"pb_envs.{module}:{name}Env",
             vector_entry_point=f"pb_envs.{module}:{name}VectorEnv",
             max_episode_steps=horizon,
+        )
+    if PACMAN_ID not in gym.registry:
+        # The env truncates itself at 4000 level ticks; TimeLimit's 4000 steps coincide
+        # with that in decision="tick" and never bind first in decision="junction".
+        gym.register(
+            id=PACMAN_ID,
+            entry_point="pb_envs.pacman.env:PacManEnv",
+            vector_entry_point="pb_envs.pacman.env:PacManVectorEnv",
+            max_episode_steps=4000,
         )
 
 
