@@ -55,8 +55,7 @@ class AcrobotDynamics(BatchedDynamics):
         m1, m2, l1, lc1, lc2 = LINK_MASS_1, LINK_MASS_2, LINK_LENGTH_1, LINK_COM_1, LINK_COM_2
         i1, i2, g = LINK_MOI_1, LINK_MOI_2, GRAVITY
         torque = actions - 1.0
-        theta1, theta2 = states[:, 0].copy(), states[:, 1].copy()
-        dtheta1, dtheta2 = states[:, 2].copy(), states[:, 3].copy()
+        theta1, theta2, dtheta1, dtheta2 = states.T
         for _ in range(SUBSTEPS):
             cos2, sin2 = np.cos(theta2), np.sin(theta2)
             d1 = m1 * lc1**2 + m2 * (l1**2 + lc2**2 + 2 * l1 * lc2 * cos2) + i1 + i2
@@ -77,18 +76,22 @@ class AcrobotDynamics(BatchedDynamics):
             dtheta2 = dtheta2 + ddtheta2 * DT
             theta1 = theta1 + dtheta1 * DT
             theta2 = theta2 + dtheta2 * DT
-        dtheta1 = np.clip(dtheta1, -MAX_VEL_1, MAX_VEL_1)
-        dtheta2 = np.clip(dtheta2, -MAX_VEL_2, MAX_VEL_2)
+        # minimum(maximum(...)) is np.clip without its Python-level overhead, and the
+        # masked writes below are np.where without building its full arrays: the same values.
+        next_states = np.empty_like(states)
+        next_states[:, 0] = theta1
+        next_states[:, 1] = theta2
+        next_states[:, 2] = np.minimum(np.maximum(dtheta1, -MAX_VEL_1), MAX_VEL_1)
+        next_states[:, 3] = np.minimum(np.maximum(dtheta2, -MAX_VEL_2), MAX_VEL_2)
         # Angles are clamped at ±π with their velocity zeroed, not wrapped.
-        over2 = np.abs(theta2) > np.pi
-        theta2 = np.where(over2, np.sign(theta2) * np.pi, theta2)
-        dtheta2 = np.where(over2, 0.0, dtheta2)
-        over1 = np.abs(theta1) > np.pi
-        theta1 = np.where(over1, np.sign(theta1) * np.pi, theta1)
-        dtheta1 = np.where(over1, 0.0, dtheta1)
-        terminated = tip_height(theta1, theta2) > GOAL_HEIGHT
-        rewards = np.where(terminated, 1.0, -1.0)
-        return np.stack((theta1, theta2, dtheta1, dtheta2), axis=1), rewards, terminated
+        for angle, velocity in ((1, 3), (0, 2)):
+            over = np.abs(next_states[:, angle]) > np.pi
+            if over.any():
+                next_states[over, angle] = np.sign(next_states[over, angle]) * np.pi
+                next_states[over, velocity] = 0.0
+        terminated = tip_height(next_states[:, 0], next_states[:, 1]) > GOAL_HEIGHT
+        rewards = terminated * 2.0 - 1.0
+        return next_states, rewards, terminated
 
     def draw(self, surface: Any, state: np.ndarray) -> None:
         from pb_envs.rendering import import_pygame

@@ -35,13 +35,18 @@ class MountainCarDynamics(BatchedDynamics):
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         position, velocity = states[:, 0], states[:, 1]
         # The operation order of Gymnasium's MountainCarEnv, so that the two agree bit for bit.
+        # minimum(maximum(...)) is np.clip without its Python-level overhead (a third of
+        # the step at small batches); the same values for every finite input.
         velocity = velocity + (actions - 1) * FORCE + np.cos(3 * position) * (-GRAVITY)
-        velocity = np.clip(velocity, -MAX_SPEED, MAX_SPEED)
-        position = np.clip(position + velocity, MIN_POSITION, MAX_POSITION)
-        velocity = np.where((position == MIN_POSITION) & (velocity < 0), 0.0, velocity)
+        velocity = np.minimum(np.maximum(velocity, -MAX_SPEED), MAX_SPEED)
+        next_states = np.empty_like(states)
+        position = np.minimum(np.maximum(position + velocity, MIN_POSITION), MAX_POSITION)
+        next_states[:, 0] = position
+        next_states[:, 1] = velocity
+        next_states[(position == MIN_POSITION) & (velocity < 0), 1] = 0.0
         terminated = position >= GOAL_POSITION
-        rewards = np.where(terminated, 1.0, -1.0)
-        return np.stack((position, velocity), axis=1), rewards, terminated
+        rewards = terminated * 2.0 - 1.0
+        return next_states, rewards, terminated
 
     def draw(self, surface: Any, state: np.ndarray) -> None:
         from pb_envs.rendering import import_pygame
