@@ -210,15 +210,15 @@ class ClassicVectorEnv(VectorEnv):
 
     def _validated_actions(self, actions: Any) -> np.ndarray:
         array = np.asarray(actions)
-        if array.shape != (self.num_envs,) or not np.issubdtype(array.dtype, np.integer):
+        if array.shape != (self.num_envs,) or array.dtype.kind not in "iu":
             # The shape and dtype, not the array: a repr of many rows spans many lines.
             raise ValueError(
                 f"invalid actions of shape {array.shape} and dtype {array.dtype}: expected "
                 f"an integer array of shape ({self.num_envs},) with elements of "
                 f"{self.single_action_space}"
             )
-        bad = (array < 0) | (array >= self.single_action_space.n)
-        if bad.any():
+        if array.min() < 0 or array.max() >= self.single_action_space.n:
+            bad = (array < 0) | (array >= self.single_action_space.n)
             row = int(np.flatnonzero(bad)[0])
             raise ValueError(
                 f"invalid action {int(array[row])} in row {row}: "
@@ -252,7 +252,8 @@ class ClassicVectorEnv(VectorEnv):
                 self.states, actions, self.np_random
             )
             self.steps += 1
-        truncated = (self.steps >= self.max_episode_steps) & ~resetting
+        truncated = self.steps >= self.max_episode_steps
+        truncated[resetting] = False
         self.states = next_states
         self.prev_done = terminated | truncated
         return self.dynamics.observe(next_states), rewards, terminated, truncated, {}
