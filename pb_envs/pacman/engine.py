@@ -29,6 +29,8 @@ Where the spec leaves a case open, the engine follows the simulator (v6.2):
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from pb_envs.pacman.ghosts import GhostController
@@ -133,6 +135,9 @@ def _restart_positions(s: GameState, rows: np.ndarray) -> None:
 PILL_VALUE = np.append(np.where(maze().is_power, POWER_PILL_SCORE, PILL_SCORE), 0)
 IS_POWER = np.append(maze().is_power, False)
 GHOST_ORDER = np.arange(N_GHOSTS)
+MAY_MOVE = np.arange(EDIBLE_TIME + 1) % 2 == 1
+MAY_MOVE[0] = True
+"""Indexed by a ghost's edible time: may it move this tick (half speed when edible)."""
 
 
 def advance(
@@ -151,15 +156,19 @@ def advance(
 
     Returns:
         ``(rewards, life_lost)``: the score change and whether a life was lost, ``(n,)``.
+
+    Rare cases (a power pill, a reversal, a collision) are skipped when no game has
+    them; ``np.count_nonzero`` is the truth test because on small batches it costs a
+    third of ``ndarray.any``, and the single env is a batch of one.
     """
     m, t = maze(), tables()
     n = len(s)
-    rows = np.arange(n)
+    rows = _rows(n)
 
     # 1. Ms. Pac-Man moves.
     move = t.pacman_move[s.pacman, s.pacman_dir, actions]
     s.pacman = m.neighbour[s.pacman, move]
-    s.pacman_dir = move.astype(np.int64)
+    s.pacman_dir = move
 
     # 2. Pills and power pills (the dummy last column stands for "no pill here").
     pill = m.pill_at[s.pacman]
@@ -169,48 +178,47 @@ def advance(
     rewards = PILL_VALUE[pill] * eaten
     power = eaten & IS_POWER[pill]
     outside = s.lair == 0
-    if power.any():
+    if np.count_nonzero(power):
         s.multiplier[power] = 1
         s.edible[power] = np.where(outside[power], EDIBLE_TIME, 0)
 
     # 3. Ghosts: a global reversal, or their normal moves.
-    reversing = (
-        (power | (uniforms[:, 0] < REVERSAL_PROBABILITY))[:, None]
-        & outside
-        & (s.ghost_dirs != NEUTRAL)
-    )
-    reversal = reversing.any(axis=1)
-    movable = outside & ~reversal[:, None] & ((s.edible == 0) | (s.edible % 2 == 1))
-    if movable.any():
+    movable = outside & MAY_MOVE[s.edible]
+    trigger = power | (uniforms[:, 0] < REVERSAL_PROBABILITY)
+    reversing = None
+    if np.count_nonzero(trigger):
+        reversing = trigger[:, None] & outside & (s.ghost_dirs != NEUTRAL)
+        movable &= ~reversing.any(axis=1)[:, None]
+    new_dirs = s.ghost_dirs
+    if np.count_nonzero(movable):
         choice = s.ghost_dirs
-        deciding = movable & (m.is_junction[s.ghosts] | (s.ghost_dirs == NEUTRAL))
-        if deciding.any():
-            asked = np.asarray(ghost_controller(s, deciding, uniforms[:, 1:5]))
-            choice = np.where(deciding, np.clip(asked, 0, NEUTRAL), s.ghost_dirs)
+        deciding = movable & t.decides[s.ghosts, s.ghost_dirs]
+        if np.count_nonzero(deciding):
+            asked = ghost_controller(s, deciding, uniforms[:, 1:5])
+            choice = np.where(deciding, asked, s.ghost_dirs)
         resolved = t.ghost_resolve[s.ghosts, s.ghost_dirs, choice]
-        fall_back = movable & (resolved < 0)
-        if fall_back.any():
+        fall_back = resolved < 0
+        if np.count_nonzero(fall_back):
             random_move = t.ghost_random_move(s.ghosts, s.ghost_dirs, uniforms[:, 5:9])
             resolved = np.where(fall_back, random_move, resolved)
         new_dirs = np.where(movable, resolved, s.ghost_dirs)
-    else:
-        new_dirs = s.ghost_dirs
-    if reversal.any():
+    moving = movable
+    if reversing is not None:
         new_dirs = np.where(reversing, OPPOSITE[s.ghost_dirs], new_dirs)
-    moving = movable | reversing
+        moving = movable | reversing
     s.ghosts = np.where(moving, m.neighbour[s.ghosts, new_dirs], s.ghosts)
-    s.ghost_dirs = new_dirs.astype(np.int64)
+    s.ghost_dirs = new_dirs
 
     # 4. Collisions, in ghost order; a lost life ends the checks of that game.
-    hit = m.distance[s.pacman[:, None], s.ghosts] <= EAT_DISTANCE
-    life_lost = np.zeros(n, dtype=np.bool_)
-    if hit.any():
+    hit = _within_eat_distance()[s.pacman[:, None], s.ghosts]
+    life_lost = _no_lives_lost(n)
+    if np.count_nonzero(hit):
         is_edible = s.edible > 0
         killer = hit & ~is_edible
         life_lost = killer.any(axis=1)
         first_killer = np.where(life_lost, killer.argmax(axis=1), N_GHOSTS)
         eat = hit & is_edible & (first_killer[:, None] > GHOST_ORDER)
-        if eat.any():
+        if np.count_nonzero(eat):
             doubling = np.left_shift(1, np.cumsum(eat, axis=1)) // 2
             rewards = rewards + (GHOST_SCORE * s.multiplier[:, None] * doubling * eat).sum(axis=1)
             s.multiplier = s.multiplier * 2 ** eat.sum(axis=1)
@@ -218,28 +226,56 @@ def advance(
             s.ghost_dirs[eat] = NEUTRAL
             s.edible[eat] = 0
             s.lair[eat] = EATEN_LAIR_TIME
-        if life_lost.any():
+        if np.count_nonzero(life_lost):
             s.lives -= life_lost
             over = life_lost & (s.lives <= 0)
             s.game_over |= over
             _restart_positions(s, life_lost & ~over)
+        else:
+            life_lost = _no_lives_lost(n)
 
     # 5. Timers, skipped in a game that lost a life this tick.
-    running = ~life_lost[:, None]
-    s.edible -= (s.edible > 0) & running
-    in_lair = (s.lair > 0) & running
+    counting = s.edible > 0
+    in_lair = s.lair > 0
+    if life_lost is not _no_lives_lost(n):
+        counting &= ~life_lost[:, None]
+        in_lair &= ~life_lost[:, None]
+    s.edible -= counting
     s.lair -= in_lair
     leaving = in_lair & (s.lair == 0)
-    if leaving.any():
+    if np.count_nonzero(leaving):
         s.ghosts[leaving] = m.ghost_exit
 
     # 6. The extra life, then the clock.
     s.score += rewards
-    extra = ~s.extra_life_given & (s.score >= EXTRA_LIFE_SCORE) & ~s.game_over
-    s.lives += extra
-    s.extra_life_given |= extra
+    extra = (s.score >= EXTRA_LIFE_SCORE) & ~s.extra_life_given
+    if np.count_nonzero(extra):
+        extra &= ~s.game_over
+        s.lives += extra
+        s.extra_life_given |= extra
     s.level_tick += 1
-    return rewards, life_lost
+    return rewards, life_lost.copy()
+
+
+@functools.cache
+def _within_eat_distance() -> np.ndarray:
+    """``(nodes + 1, nodes + 1)`` bool: the collision test of step 4 as one lookup."""
+    near = maze().distance <= EAT_DISTANCE
+    near.flags.writeable = False
+    return near
+
+
+@functools.cache
+def _rows(n: int) -> np.ndarray:
+    return np.arange(n)
+
+
+@functools.cache
+def _no_lives_lost(n: int) -> np.ndarray:
+    """A shared all-False ``(n,)`` array (read-only), the common case of step 4."""
+    none = np.zeros(n, dtype=np.bool_)
+    none.flags.writeable = False
+    return none
 
 
 def draw_uniforms(rng: np.random.Generator, n: int) -> np.ndarray:

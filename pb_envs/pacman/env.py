@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import functools
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -12,7 +13,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from pb_envs.classic import invalid_action_error
-from pb_envs.pacman.engine import GameState, advance, draw_uniforms
+from pb_envs.pacman.engine import LEVEL_TICKS, GameState, advance, draw_uniforms
 from pb_envs.pacman.ghosts import GhostController, ghost_controller
 from pb_envs.pacman.maze import NEUTRAL, maze
 from pb_envs.pacman.observations import OBSERVERS, check_obs_type, observation_space
@@ -81,11 +82,17 @@ def play(
     return rewards, life_lost, ticks
 
 
+@functools.cache
+def _action_mask_of_node() -> np.ndarray:
+    masks = np.ones((maze().n_nodes + 1, 5), dtype=np.int8)
+    masks[:, :4] = maze().neighbour[:, :4] >= 0
+    masks.flags.writeable = False
+    return masks
+
+
 def action_masks(s: GameState) -> np.ndarray:
     """``(n, 5)`` int8: which of UP, RIGHT, DOWN, LEFT lead somewhere; NEUTRAL always 1."""
-    masks = np.ones((len(s), 5), dtype=np.int8)
-    masks[:, :4] = maze().neighbour[s.pacman, :4] >= 0
-    return masks
+    return _action_mask_of_node()[s.pacman]
 
 
 class PacManEnv(gym.Env[np.ndarray, np.int64]):
@@ -181,6 +188,7 @@ class PacManEnv(gym.Env[np.ndarray, np.int64]):
         self.action_space = spaces.Discrete(5)
         self._observe = OBSERVERS[self.obs_type]
         self.game: GameState | None = None
+        self._over = False
         self._renderer = None
 
     def _info(self, ticks: int) -> dict[str, Any]:
@@ -199,6 +207,7 @@ class PacManEnv(gym.Env[np.ndarray, np.int64]):
     ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
         self.game = GameState(1)
+        self._over = False
         if self.render_mode == "human":
             self.render()
         return self._observe(self.game)[0], self._info(0)
@@ -206,21 +215,25 @@ class PacManEnv(gym.Env[np.ndarray, np.int64]):
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if self.game is None:
             raise RuntimeError("call reset() before step()")
-        if not self.action_space.contains(action):
+        # A plain int in range is the common case; anything else gets the space's test.
+        if not (type(action) is int and 0 <= action < 5) and not self.action_space.contains(action):
             raise invalid_action_error(action, self.action_space)
-        if bool(self.game.terminated[0] | self.game.truncated[0]):
+        if self._over:
             raise RuntimeError("the episode is over: call reset() before step()")
+        s = self.game
         rewards, _, ticks = play(
-            self.game, np.array([action], dtype=np.int64), self.np_random, self.ghosts,
-            self.decision,
+            s, np.array([action], dtype=np.int64), self.np_random, self.ghosts, self.decision
         )
+        terminated = bool(s.pills_left[0] == 0 or s.game_over[0])
+        truncated = not terminated and bool(s.level_tick[0] >= LEVEL_TICKS)
+        self._over = terminated or truncated
         if self.render_mode == "human":
             self.render()
         return (
-            self._observe(self.game)[0],
+            self._observe(s)[0],
             float(rewards[0]),
-            bool(self.game.terminated[0]),
-            bool(self.game.truncated[0]),
+            terminated,
+            truncated,
             self._info(int(ticks[0])),
         )
 

@@ -56,36 +56,48 @@ def check_obs_type(obs_type: object) -> str:
 
 
 @functools.cache
-def _feature_tables() -> tuple[np.ndarray, np.ndarray, float]:
+def _feature_tables() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Per-node lookups, so that a batch's features take a dozen numpy operations.
+
+    ``first[node, d]``: the neighbour in direction d, or the lair (at distance FAR from
+    everything) when there is none; ``legal[node, d]`` as float32;
+    ``pill_distance[node, d, k]``: the distance from ``first[node, d]`` to pill k;
+    ``starts``: where each target kind starts along the last axis of the distances
+    (pills, power pills, 4 ghost slots, 4 edible ghost slots); ``scaled[d]``: the
+    feature value of a shortest-path distance d from the first node.
+    """
     m = maze()
-    pill_distance = np.ascontiguousarray(m.distance[:, m.pill_nodes])
-    first_power = int(np.flatnonzero(m.is_power)[0])
-    return pill_distance, np.array([first_power]), float(m.max_distance + 1)
+    legal = m.neighbour[:, :4] >= 0
+    first = np.where(legal, m.neighbour[:, :4], m.lair)
+    pill_distance = m.distance[first[:, :, None], m.pill_nodes]
+    n_pills = int((~m.is_power).sum())
+    starts = np.array([0, n_pills, m.n_pills, m.n_pills + N_GHOSTS])
+    scale = m.max_distance + 1
+    scaled = np.minimum((np.arange(FAR + 1) + 1) / scale, 1.0).astype(np.float32)
+    return first, legal.astype(np.float32), pill_distance, starts, scaled
 
 
 def features(s: GameState) -> np.ndarray:
     """The ``(n, 25)`` feature observations of a batch (layout in the module docstring)."""
-    m = maze()
-    pill_distance, (first_power,), scale = _feature_tables()
+    first_of, legal_of, pill_distance, starts, scaled = _feature_tables()
     n = len(s)
-    neighbours = m.neighbour[s.pacman, :4]
-    legal = neighbours >= 0
-    starts = np.where(legal, neighbours, m.lair)
-    to_pills = np.where(s.pills[:, None, :-1], pill_distance[starts], FAR)
-    to_ghosts = m.distance[starts[:, :, None], s.ghosts[:, None, :]]
-    edible = (s.edible > 0)[:, None, :]
+    first = first_of[s.pacman]
+    edible = s.edible > 0
+    targets = np.concatenate((s.pills[:, :-1], ~edible, edible), axis=1)
+    to_ghosts = maze().distance[first[:, :, None], s.ghosts[:, None, :]]
+    distances = np.concatenate((pill_distance[s.pacman], to_ghosts, to_ghosts), axis=2)
+    nearest = np.minimum.reduceat(np.where(targets[:, None, :], distances, FAR), starts, axis=2)
     out = np.empty((n, N_FEATURES), dtype=np.float32)
     blocks = out[:, :20].reshape(n, 4, 5)
-    blocks[:, :, 0] = legal
-    blocks[:, :, 1] = to_pills[:, :, :first_power].min(axis=2, initial=FAR)
-    blocks[:, :, 2] = to_pills[:, :, first_power:].min(axis=2, initial=FAR)
-    blocks[:, :, 3] = np.where(edible, FAR, to_ghosts).min(axis=2)
-    blocks[:, :, 4] = np.where(edible, to_ghosts, FAR).min(axis=2)
-    distances = blocks[:, :, 1:]
-    np.minimum((distances + 1) / scale, 1.0, out=distances)
-    out[:, 20] = s.edible.max(axis=1) / EDIBLE_TIME
-    out[:, 21:] = s.pacman_dir[:, None] == np.arange(4)
+    blocks[:, :, 0] = legal_of[s.pacman]
+    blocks[:, :, 1:] = scaled[nearest]
+    out[:, 20] = np.maximum.reduce(s.edible, axis=1) / EDIBLE_TIME
+    out[:, 21:] = HEADINGS[s.pacman_dir]
     return out
+
+
+HEADINGS = np.eye(5, 4, dtype=np.float32)
+"""Her heading one-hot, indexed by direction (NEUTRAL: all zero)."""
 
 
 @functools.cache

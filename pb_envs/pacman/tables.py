@@ -26,9 +26,15 @@ class MoveTables:
     ghost_resolve: ``(nodes + 1, 5, 5)`` int8, (node, last direction, controller's
         choice): the choice if allowed, else the last direction if allowed, else -1 for
         "uniformly random allowed move" (spec step 3).
-    options, option_count: ``(nodes + 1, 5, 4)`` int8 and ``(nodes + 1, 5)`` int8, the
-        allowed moves of (node, last direction) in direction order, padded with the
-        first; the lair has the single option NEUTRAL.
+    options, option_count: ``(nodes + 1, 5, 4)`` and ``(nodes + 1, 5)``, the allowed
+        moves of (node, last direction) in direction order, padded with the first; the
+        lair has the single option NEUTRAL. ``options[node, last, 0]`` is the way on
+        along a corridor.
+    decides: ``(nodes + 1, 5)`` bool, (node, ghost's last direction): does a ghost ask
+        its controller there (a junction, or the exit node before its first move).
+
+    The move tables are int64, the dtype of the engine's direction arrays, so that a
+    looked-up move is stored without a conversion.
     """
 
     maze: Maze
@@ -37,6 +43,7 @@ class MoveTables:
     ghost_resolve: np.ndarray
     options: np.ndarray
     option_count: np.ndarray
+    decides: np.ndarray
 
     def ghost_random_move(
         self, nodes: np.ndarray, last: np.ndarray, uniforms: np.ndarray
@@ -54,11 +61,11 @@ def tables() -> MoveTables:
     legal = np.zeros((n, 5), dtype=np.bool_)
     legal[:, :4] = m.neighbour[:, :4] >= 0
 
-    pacman_move = np.full((n, 5, 5), NEUTRAL, dtype=np.int8)
+    pacman_move = np.full((n, 5, 5), NEUTRAL, dtype=np.int64)
     allowed = np.zeros((n, 5, 5), dtype=np.bool_)
-    ghost_resolve = np.full((n, 5, 5), -1, dtype=np.int8)
-    options = np.full((n, 5, 4), NEUTRAL, dtype=np.int8)
-    option_count = np.ones((n, 5), dtype=np.int8)
+    ghost_resolve = np.full((n, 5, 5), -1, dtype=np.int64)
+    options = np.full((n, 5, 4), NEUTRAL, dtype=np.int64)
+    option_count = np.ones((n, 5), dtype=np.int64)
     for last in range(5):
         keep = legal[:, last]
         for request in range(5):
@@ -80,7 +87,10 @@ def tables() -> MoveTables:
                 elif allowed[node, last, last]:
                     ghost_resolve[node, last, choice] = last
     ghost_resolve[m.lair] = NEUTRAL
-    result = MoveTables(m, pacman_move, allowed, ghost_resolve, options, option_count)
-    for array in (pacman_move, allowed, ghost_resolve, options, option_count):
+    decides = np.repeat(m.is_junction[:, None], 5, axis=1)
+    decides[:, NEUTRAL] = True
+    arrays = (pacman_move, allowed, ghost_resolve, options, option_count, decides)
+    result = MoveTables(m, *arrays)
+    for array in arrays:
         array.flags.writeable = False
     return result
