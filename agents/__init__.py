@@ -1,4 +1,41 @@
 """Learners and reference policies for the paper's domains.
 
-``agents`` depends on Gymnasium spaces, numpy and LightGBM only, never on the bench.
+``agents.make(name, **params)`` builds a learner by name; ``agents.load(path)`` reads a
+saved learner of any kind. ``agents`` depends on Gymnasium spaces, numpy and LightGBM
+only, never on the bench.
 """
+
+from __future__ import annotations
+
+import os
+from typing import Any
+
+from agents.base import IterationRecord, Learner, read_learner_document
+from agents.policyboost import PolicyBoost
+from agents.sampling import Trajectory
+
+LEARNERS: dict[str, type[Learner]] = {
+    PolicyBoost.name: PolicyBoost,
+}
+"""Every learner by name."""
+
+
+def make(name: str, **params: Any) -> Learner:
+    """A learner by name, with its hyperparameters as keyword arguments."""
+    if name not in LEARNERS:
+        raise ValueError(f"unknown learner {name!r}: expected one of {', '.join(sorted(LEARNERS))}")
+    return LEARNERS[name](**params)
+
+
+def load(path: str | os.PathLike) -> Learner:
+    """A learner saved with ``save(path)``, whatever its kind."""
+    name = read_learner_document(path)["learner"]
+    if name not in LEARNERS:
+        raise ValueError(
+            f"invalid learner file {str(path)!r}: unknown learner {name!r}, "
+            f"expected one of {', '.join(sorted(LEARNERS))}"
+        )
+    return LEARNERS[name].load(path)
+
+
+__all__ = ["LEARNERS", "IterationRecord", "Learner", "PolicyBoost", "Trajectory", "load", "make"]

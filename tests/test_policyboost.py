@@ -1,0 +1,258 @@
+"""PolicyBoost's parts: labels, pools, the potential, persistence, bad input."""
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import agents
+import pb_envs  # noqa: F401  (registers the env ids)
+from agents.policyboost import PolicyBoost, centralised_labels, ranking_labels
+from agents.pools import BestPool, ReservoirPool
+from agents.potential import TreePotential
+from agents.sampling import Trajectory, sample_trajectories
+
+
+def test_centralised_labels_plain_mean_by_hand():
+    rewards = np.array([0.5, -1.0])
+    probs = [np.array([0.5, 0.25]), np.array([0.8])]
+    labels = centralised_labels(rewards, probs, epsilon=0.0, n_actions=2, baseline="mean")
+    # R̄ = -0.25, M = 2, label = (R - R̄)/M · (1 - π) when ε = 0.
+    assert np.allclose(labels[0], [0.375 * 0.5, 0.375 * 0.75], rtol=0, atol=1e-15)
+    assert np.allclose(labels[1], [-0.375 * 0.2], rtol=0, atol=1e-15)
+
+
+def test_centralised_labels_importance_weighted_by_hand():
+    rewards = np.array([0.5, -1.0])
+    probs = [np.array([0.5, 0.25]), np.array([0.8])]
+    labels = centralised_labels(rewards, probs, epsilon=0.0, n_actions=2, baseline="importance")
+    # p(τ0) = 0.125, p(τ1) = 0.8: weights 8 and 1.25, normalised.
+    mean = (8 * 0.5 + 1.25 * -1.0) / 9.25
+    assert np.allclose(labels[0], [(0.5 - mean) / 2 * 0.5, (0.5 - mean) / 2 * 0.75], atol=1e-15)
+    assert np.allclose(labels[1], [(-1.0 - mean) / 2 * 0.2], atol=1e-15)
+
+
+def test_centralised_labels_account_for_epsilon_greedy_behaviour():
+    rewards = np.array([1.0, 0.0])
+    probs = [np.array([0.6]), np.array([0.1])]
+    epsilon, n_actions = 0.3, 3
+    labels = centralised_labels(rewards, probs, epsilon, n_actions, baseline="mean")
+    for reward, p, label in ((1.0, 0.6, labels[0][0]), (0.0, 0.1, labels[1][0])):
+        behaviour = 0.7 * p + 0.1
+        assert label == pytest.approx((reward - 0.5) / 2 * 0.7 * p * (1 - p) / behaviour, abs=1e-15)
+
+
+def test_ranking_labels_by_hand():
+    rewards = np.array([-0.2, -1.0, 0.4])
+    log_p = np.array([-50.0, -900.0, -20.0])
+    behaviour = [np.array([0.5, 0.9]), np.array([0.3]), np.array([0.7, 0.2, 0.6])]
+    step_rewards = [np.array([-1.0, 1.0]), np.array([-1.0]), np.array([-1.0, -1.0, 1.0])]
+    labels = ranking_labels(rewards, log_p, behaviour, step_rewards)
+    scaled = log_p / 1000
+    for i in range(3):
+        weights = [math.exp(-(scaled[i] - scaled[j]) * (rewards[i] - rewards[j])) for j in range(3)]
+        total = sum(weights)
+        reward_term = total * rewards[i] - sum(w * r for w, r in zip(weights, rewards, strict=True))
+        likelihood_term = total * scaled[i] - sum(
+            w * s for w, s in zip(weights, scaled, strict=True)
+        )
+        for t, (p, r) in enumerate(zip(behaviour[i], step_rewards[i], strict=True)):
+            expected = (reward_term / p + likelihood_term * r) * p * (1 - p)
+            assert labels[i][t] == pytest.approx(expected, rel=1e-12, abs=1e-15)
+
+
+def test_learner_scales_labels_by_their_largest_magnitude():
+    learner = PolicyBoost()
+    learner.potential = learner._new_potential(2)
+    from agents.policyboost import _Sample
+
+    def sample(reward_sum, actions, reached):
+        n = len(actions)
+        rewards = np.full(n, -1.0)
+        rewards[-1] = reward_sum
+        traj = Trajectory(
+            states=np.zeros((n, 1)), actions=np.array(actions), behaviour_probs=np.full(n, 0.5),
+            rewards=rewards, reached_goal=reached, horizon=10,
+        )
+        return _Sample(traj, None, 0)
+
+    labels = learner._labels([sample(0.0, [0, 1], True), sample(-1.0, [1, 1, 0], False)], 2)
+    assert np.abs(labels).max() == pytest.approx(1.0)
+    # Ψ0 is uniform, so every label is the trajectory's (R - R̄) up to the common scale.
+    assert labels[0] == labels[1] > 0 > labels[2] == labels[3] == labels[4]
+
+
+def test_best_pool_keeps_the_top_and_incumbents_win_ties():
+    pool = BestPool(3, score=lambda item: item[0])
+    pool.update([(5, "a"), (1, "b"), (3, "c")])
+    pool.update([(3, "d"), (4, "e"), (0, "f")])
+    assert pool.items == [(5, "a"), (4, "e"), (3, "c")]
+    pool.update([(9, "g")])
+    assert [s for s, _ in pool.items] == [9, 5, 4]
+
+
+def test_reservoir_pool_is_a_uniform_sample():
+    capacity, offered, repeats = 5, 40, 4000
+    counts = np.zeros(offered)
+    rng = np.random.default_rng(0)
+    for _ in range(repeats):
+        pool = ReservoirPool(capacity, rng)
+        for item in range(offered):  # offered one batch at a time, as line 8 does
+            pool.update([item])
+        assert len(pool.items) == capacity and len(set(pool.items)) == capacity
+        counts[pool.items] += 1
+    expected = repeats * capacity / offered
+    chi_square = float(((counts - expected) ** 2 / expected).sum())
+    # 39 degrees of freedom: the 99.9% quantile of χ² is about 72.1.
+    assert chi_square < 72.1
+    assert pool.seen == offered
+
+
+def test_merged_potential_equals_the_sum_of_its_trees():
+    rng = np.random.default_rng(1)
+    states = rng.uniform(-1, 1, size=(600, 2))
+    actions = rng.integers(0, 3, size=600)
+    potential = TreePotential(3, initial_value=1.0, max_depth=100, min_samples_leaf=5)
+    trees = []
+    for k in range(4):
+        labels = np.sin((k + 1) * states[:, 0]) * (actions - 1) + states[:, 1] ** 2
+        trees.append(potential.fit_tree(states, actions, labels, step_size=0.7, seed=k))
+    query = rng.uniform(-1.5, 1.5, size=(50, 2))
+    rows = potential.features(np.repeat(query, 3, axis=0), np.tile(np.arange(3), 50))
+    expected = 1.0 + sum(tree.predict(rows, raw_score=True) for tree in trees).reshape(50, 3)
+    assert potential.n_trees == 4
+    assert np.allclose(potential.values(query), expected, rtol=0, atol=1e-12)
+    increment = sum(tree.predict(rows, raw_score=True) for tree in trees[2:]).reshape(50, 3)
+    assert np.allclose(potential.increment(query, since=2), increment, rtol=0, atol=1e-12)
+    # The trees are real: they vary with the action and the state.
+    assert np.ptp(expected) > 0.5
+
+
+def test_tree_depth_binds_not_the_leaf_cap():
+    rng = np.random.default_rng(2)
+    states = rng.uniform(0, 1, size=(4000, 1))
+    actions = np.zeros(4000, dtype=np.int64)
+    labels = rng.normal(size=4000)
+    shallow = TreePotential(1, max_depth=3, min_samples_leaf=1)
+    shallow.fit_tree(states, actions, labels, 1.0, seed=0)
+    deep = TreePotential(1, max_depth=100, min_samples_leaf=1)
+    tree = deep.fit_tree(states, actions, labels, 1.0, seed=0)
+    assert shallow._booster.dump_model()["tree_info"][0]["num_leaves"] == 8
+    # Noise labels with 1-example leaves: a depth-100 tree splits down to LightGBM's
+    # resolution, one leaf per feature bin, far past what a leaf cap of 2^3 would allow.
+    assert tree.dump_model()["tree_info"][0]["num_leaves"] >= 250
+
+
+def test_trajectory_reward_holds_the_goal_for_the_rest_of_the_horizon():
+    reached = Trajectory(
+        np.zeros((3, 1)), np.zeros(3, dtype=int), np.ones(3), np.array([-1.0, -1.0, 1.0]),
+        reached_goal=True, horizon=10,
+    )
+    assert reached.trajectory_reward == pytest.approx((-1 - 1 + 1 + 1 * 7) / 10)
+    unfinished = Trajectory(
+        np.zeros((10, 1)), np.zeros(10, dtype=int), np.ones(10), -np.ones(10),
+        reached_goal=False, horizon=10,
+    )
+    assert unfinished.trajectory_reward == -1.0
+
+
+def test_sampler_runs_each_row_to_its_end_and_records_real_transitions():
+    env = gym.make_vec("MountainCar-PB-v0", num_envs=4)
+    rng = np.random.default_rng(0)
+
+    def push_with_velocity(states):
+        probs = np.zeros((len(states), 3))
+        probs[np.arange(len(states)), np.where(states[:, 1] >= 0, 2, 0)] = 1.0
+        return probs, probs
+
+    trajectories = sample_trajectories(env, push_with_velocity, 6, rng, seed=3)
+    assert len(trajectories) == 6
+    dynamics = env.unwrapped.dynamics
+    for trajectory in trajectories:
+        assert trajectory.reached_goal and trajectory.length < 2000
+        next_states, rewards, terminated = dynamics.transition(
+            trajectory.states, trajectory.actions, rng
+        )
+        assert np.array_equal(next_states[:-1], trajectory.states[1:])
+        assert np.array_equal(rewards, trajectory.rewards)
+        assert terminated[-1] and not terminated[:-1].any()
+        assert np.all(trajectory.behaviour_probs == 1.0)
+
+
+def test_save_load_round_trip_gives_identical_probabilities(tmp_path):
+    learner = agents.make("policyboost", n_trajectories=10, epsilon=0.1)
+    learner.learn("CorridorWorld-PB-v0", iterations=4, seed=0)
+    assert learner.potential.n_trees == 4
+    path = tmp_path / "policy.json"
+    learner.save(path)
+    loaded = agents.load(path)
+    assert isinstance(loaded, PolicyBoost) and loaded.get_params() == learner.get_params()
+    probe = np.random.default_rng(0).uniform(-2, 12, size=(500, 1))
+    assert np.array_equal(loaded.action_probabilities(probe), learner.action_probabilities(probe))
+    assert np.array_equal(loaded.act(probe, deterministic=True), learner.act(probe, True))
+    assert not list(tmp_path.glob(".*tmp"))
+
+
+def test_learning_is_reproducible_under_a_seed():
+    histories = [
+        PolicyBoost(n_trajectories=8).learn("CorridorWorld-PB-v0", iterations=3, seed=11)
+        for _ in range(2)
+    ]
+    def steps(history):
+        return [(r.env_steps, r.mean_steps, r.mean_return) for r in history]
+
+    assert steps(histories[0]) == steps(histories[1])
+    other = PolicyBoost(n_trajectories=8).learn("CorridorWorld-PB-v0", iterations=3, seed=12)
+    assert steps(other) != steps(histories[0])
+
+
+def test_demonstrations_enter_pool_best_and_shape_the_first_tree():
+    demo_states = np.linspace(4.0, 0.2, 20)[:, None]
+    demo = Trajectory(
+        demo_states, np.zeros(20, dtype=np.int64), np.ones(20),
+        np.r_[-np.ones(19), 0.0], reached_goal=True, horizon=200,
+    )
+    learner = PolicyBoost(n_trajectories=5, demonstrations=[demo])
+    learner.learn("CorridorWorld-PB-v0", iterations=1, seed=0)
+    # The demonstration walks left from x = 4 and scores far above random walks:
+    # after one tree the policy prefers "left" where the demonstration went.
+    probs = learner.action_probabilities(np.array([[2.0], [3.0]]))
+    assert np.all(probs[:, 0] > 0.5)
+
+
+@pytest.mark.parametrize(
+    ("params", "message"),
+    [
+        ({"step_size": -1.0}, "invalid step_size -1.0"),
+        ({"n_trajectories": 0}, "invalid n_trajectories 0"),
+        ({"epsilon": 1.5}, "invalid epsilon 1.5"),
+        ({"objective": "fancy"}, "invalid objective 'fancy': expected one of centralised, ranking"),
+        ({"baseline": "median"}, "invalid baseline 'median'"),
+        ({"pool_best": -1}, "invalid pool_best -1"),
+    ],
+)
+def test_bad_hyperparameters_are_clear_errors(params, message):
+    with pytest.raises(ValueError, match=message):
+        PolicyBoost(**params)
+
+
+def test_unknown_learner_and_bad_seed_and_unknown_env_are_clear_errors():
+    with pytest.raises(ValueError, match=r"unknown learner 'boost': expected one of .*policyboost"):
+        agents.make("boost")
+    with pytest.raises(TypeError, match="invalid seed '1': expected a non-negative int"):
+        PolicyBoost().learn("CorridorWorld-PB-v0", iterations=1, seed="1")
+    with pytest.raises(ValueError, match="unknown env id 'Corridor-v9'"):
+        PolicyBoost().learn("Corridor-v9", iterations=1, seed=0)
+    with pytest.raises(RuntimeError, match="no policy yet"):
+        PolicyBoost().act(np.zeros((1, 1)))
+
+
+def test_loading_a_malformed_file_is_a_clear_error(tmp_path):
+    path = tmp_path / "bad.json"
+    path.write_text("{not json")
+    with pytest.raises(ValueError, match=r"invalid learner file .*not JSON"):
+        agents.load(path)
+    path.write_text('{"learner": "policyboost"}')
+    with pytest.raises(ValueError, match="expected 'learner' and 'params' keys"):
+        agents.load(path)
