@@ -258,3 +258,30 @@ def test_user_ghost_controller_hook():
     # legal there, so he fell through to a random side; every later ask is a junction.
     assert asked and all(d[0, 0] and not d[0, 1:].any() for d in asked[:1])
     assert env.game.lair[0, 0] == 0
+
+
+def test_game_over_and_level_cleared_end_the_episode():
+    m = maze()
+    env = gym.make("PacMan-PB-v0")
+    env.reset(seed=0)
+    s = env.unwrapped.game
+    s.lives[0] = 1
+    s.lair[0, 0], s.ghosts[0, 0], s.ghost_dirs[0, 0] = 0, m.neighbour[m.pacman_start, LEFT], RIGHT
+    _, _, terminated, truncated, info = env.step(LEFT)
+    assert terminated and not truncated and info["lives"] == 0
+    env.reset()
+    s = env.unwrapped.game
+    s.pills[0, :-1] = False
+    s.pills[0, 0] = True
+    s.pills_left[0] = 1
+    s.pacman[0] = m.neighbour[m.pill_nodes[0], RIGHT]
+    _, reward, terminated, truncated, info = env.step(LEFT)
+    assert terminated and not truncated and reward == 10 and info["pills_left"] == 0
+
+
+def test_bad_user_ghost_moves_are_a_clear_error():
+    env = PacManEnv(ghosts=lambda state, deciding, uniforms: np.full((1, 4), 7))
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"^invalid ghost moves \[\[7, 7, 7, 7\]\] from "):
+        for _ in range(41):
+            env.step(NEUTRAL)

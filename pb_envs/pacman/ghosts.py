@@ -71,4 +71,23 @@ def ghost_controller(ghosts: Any) -> GhostController:
             f"invalid ghosts {ghosts!r}: expected one of "
             f"{', '.join(repr(name) for name in GHOST_CONTROLLERS)} or a callable"
         )
-    return ghosts
+    return _checked(ghosts)
+
+
+def _checked(controller: GhostController) -> GhostController:
+    """A user controller whose answers are checked before the engine indexes with them."""
+
+    def checked(state: GameState, deciding: np.ndarray, uniforms: np.ndarray) -> np.ndarray:
+        moves = np.asarray(controller(state, deciding, uniforms))
+        if (
+            moves.shape != deciding.shape
+            or not np.issubdtype(moves.dtype, np.integer)
+            or ((moves < 0) | (moves > 4)).any()
+        ):
+            raise ValueError(
+                f"invalid ghost moves {moves.tolist()!r} from {controller!r}: expected "
+                f"integers in 0..4 of shape {deciding.shape}"
+            )
+        return moves
+
+    return checked
