@@ -23,24 +23,10 @@ from pb_envs.pacman.controllers import (
     RandomController,
     RandomNoReverseController,
     StarterController,
+    play_games,
 )
-from pb_envs.pacman.engine import GameState
-from pb_envs.pacman.env import play
-from pb_envs.pacman.ghosts import random_ghosts
 
 SIMULATOR = {"random": (500, None), "greedy nearest pill": (2750, 0.85)}
-
-
-def play_games(controller, games: int, rng: np.random.Generator) -> GameState:
-    """Every game to its end (cleared, game over or 4,000 ticks); the final states."""
-    state = GameState(games)
-    running = np.arange(games)
-    while len(running):
-        live = state.take(running)
-        play(live, controller.act(live), rng, random_ghosts, "tick")
-        state.put(running, live)
-        running = running[~(live.terminated | live.truncated)]
-    return state
 
 
 def main() -> None:

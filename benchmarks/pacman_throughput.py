@@ -20,6 +20,7 @@ import time
 
 import gymnasium as gym
 import numpy as np
+from env_throughput import best_of  # the sibling script's best-of-repeats timing
 
 import pb_envs  # noqa: F401  (registers the ids)
 from pb_envs.pacman.engine import GameState, advance, draw_uniforms
@@ -91,15 +92,6 @@ ROWS = (
         vector_rate,
     ),
 )
-
-
-def best_of(measure, make, steps: int, repeats: int) -> float:
-    rates = []
-    for _ in range(repeats):
-        env = make()
-        rates.append(measure(env, steps))
-        env.close()
-    return max(rates)
 
 
 def main() -> None:

@@ -48,7 +48,7 @@ from pettingzoo import ParallelEnv
 from pettingzoo.utils import parallel_to_aec
 
 from pb_envs.pacman.engine import EDIBLE_TIME, INITIAL_LAIR_TIMES, LEVEL_TICKS, N_GHOSTS, GameState
-from pb_envs.pacman.env import RENDER_FPS, action_masks, check_render_mode, play
+from pb_envs.pacman.env import RENDER_FPS, RendersGameZero, action_masks, check_render_mode, play
 from pb_envs.pacman.maze import NEUTRAL, maze
 from pb_envs.pacman.observations import features, grid, observation_space
 from pb_envs.pacman.tables import tables
@@ -85,7 +85,7 @@ def deciding_next(s: GameState) -> np.ndarray:
     return (s.lair[0] == 0) & may_move & t.decides[s.ghosts[0], s.ghost_dirs[0]]
 
 
-class PacManParallelEnv(ParallelEnv):
+class PacManParallelEnv(RendersGameZero, ParallelEnv):
     """Ms. Pac-Man against four ghost agents; the manual is the module docstring."""
 
     metadata: ClassVar[dict[str, Any]] = {
@@ -206,22 +206,6 @@ class PacManParallelEnv(ParallelEnv):
         if self.game is None:
             raise RuntimeError("call reset() before state()")
         return grid(self.game)[0]
-
-    def render(self) -> np.ndarray | None:
-        if self.render_mode is None:
-            return None
-        if self.game is None:
-            raise RuntimeError("call reset() before render()")
-        from pb_envs.pacman.render import PacManRenderer
-
-        if self._renderer is None:
-            self._renderer = PacManRenderer(self.render_mode, self.metadata["render_fps"])
-        return self._renderer.show(self.game, 0)
-
-    def close(self) -> None:
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
 
 
 def parallel_env(**kwargs: Any) -> PacManParallelEnv:

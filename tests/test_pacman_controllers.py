@@ -8,28 +8,14 @@ from pb_envs.pacman.controllers import (
     RandomController,
     RandomNoReverseController,
     StarterController,
+    play_games,
 )
 from pb_envs.pacman.engine import GameState
-from pb_envs.pacman.env import play
-from pb_envs.pacman.ghosts import random_ghosts
 from pb_envs.pacman.maze import DOWN, LEFT, NEUTRAL, RIGHT, UP, maze
 
 
 def node(x: int, y: int) -> int:
-    m = maze()
-    return int(np.flatnonzero((m.xy[:, 0] == x) & (m.xy[:, 1] == y))[0])
-
-
-def play_games(controller, games, seed):
-    rng = np.random.default_rng(seed)
-    state = GameState(games)
-    running = np.arange(games)
-    while len(running):
-        live = state.take(running)
-        play(live, controller.act(live), rng, random_ghosts, "tick")
-        state.put(running, live)
-        running = running[~(live.terminated | live.truncated)]
-    return state
+    return maze().node_at(x, y)
 
 
 def test_greedy_heads_for_the_nearest_pill():
@@ -70,10 +56,12 @@ def test_reference_scores_match_the_simulator():
     """1,000 games each, as the spec's table: about 500 for random moves, about 2,750
     and about 85% cleared for the greedy pill eater. The bounds are 5 standard errors
     around those figures (sd about 200 and 450) and 5 points of clearing share."""
-    random_scores = play_games(RandomController(np.random.default_rng(10)), 1000, 11).score
+    random_scores = play_games(
+        RandomController(np.random.default_rng(10)), 1000, np.random.default_rng(11)
+    ).score
     assert abs(random_scores.mean() - 500) < 5 * 200 / np.sqrt(1000)
-    greedy = play_games(GreedyPillController(), 1000, 12)
+    greedy = play_games(GreedyPillController(), 1000, np.random.default_rng(12))
     assert abs(greedy.score.mean() - 2750) < 5 * 450 / np.sqrt(1000)
     assert abs(np.mean(greedy.pills_left == 0) - 0.85) < 0.05
-    starter = play_games(StarterController(), 300, 13)
+    starter = play_games(StarterController(), 300, np.random.default_rng(13))
     assert starter.score.mean() > greedy.score.mean() + 1000

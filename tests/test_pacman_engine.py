@@ -16,8 +16,7 @@ QUIET = 0.5  # a uniform draw that triggers no global reversal
 
 
 def node(x: int, y: int) -> int:
-    m = maze()
-    return int(np.flatnonzero((m.xy[:, 0] == x) & (m.xy[:, 1] == y))[0])
+    return maze().node_at(x, y)
 
 
 def game(**fields) -> GameState:

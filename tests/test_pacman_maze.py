@@ -7,8 +7,7 @@ from pb_envs.pacman.tables import tables
 
 
 def node(x: int, y: int) -> int:
-    m = maze()
-    return int(np.flatnonzero((m.xy[:, 0] == x) & (m.xy[:, 1] == y))[0])
+    return maze().node_at(x, y)
 
 
 def test_node_junction_and_pill_counts():

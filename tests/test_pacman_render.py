@@ -28,8 +28,7 @@ def around(frame, centre, radius=9):
 
 
 def node(x: int, y: int) -> int:
-    m = maze()
-    return int(np.flatnonzero((m.xy[:, 0] == x) & (m.xy[:, 1] == y))[0])
+    return maze().node_at(x, y)
 
 
 def test_frame_shows_maze_pills_pacman_and_ghosts():

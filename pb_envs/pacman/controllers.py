@@ -18,6 +18,9 @@ draw from the generator they are given, so a rollout replays from its seeds.
   ``flee_distance`` (20), take the move that maximises the distance to the nearest
   such ghost; else, if an edible ghost is within ``chase_distance`` (the simulator has
   no limit; default 60), move towards the nearest one; else go to the nearest pill.
+
+:func:`play_games` plays a batch of first-level games to their ends with a controller
+(the reference-score benchmark and tests use it).
 """
 
 from __future__ import annotations
@@ -25,6 +28,8 @@ from __future__ import annotations
 import numpy as np
 
 from pb_envs.pacman.engine import GameState
+from pb_envs.pacman.env import play
+from pb_envs.pacman.ghosts import GhostController, random_ghosts
 from pb_envs.pacman.maze import FAR, maze
 from pb_envs.pacman.tables import tables
 
@@ -102,3 +107,21 @@ class StarterController:
             fled = _moves_towards(state, state.ghosts[rows, nearest_threat], away=True)
             moves = np.where(flee, fled, moves)
         return moves
+
+
+def play_games(
+    controller, games: int, rng: np.random.Generator, ghosts: GhostController = random_ghosts
+) -> GameState:
+    """``games`` first-level games to their ends (cleared, game over, or 4,000 ticks),
+    played at once through the envs' step function; returns the final states.
+
+    ``controller`` is anything with ``act(state) -> moves``; the ghosts draw from ``rng``.
+    """
+    state = GameState(games)
+    running = np.arange(games)
+    while len(running):
+        live = state.take(running)
+        play(live, controller.act(live), rng, ghosts, "tick")
+        state.put(running, live)
+        running = running[~(live.terminated | live.truncated)]
+    return state

@@ -12,24 +12,16 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from pb_envs.classic import invalid_action_error
+from pb_envs.classic import ClassicVectorEnv, invalid_action_error
 from pb_envs.pacman.engine import LEVEL_TICKS, GameState, advance, draw_uniforms
 from pb_envs.pacman.ghosts import GhostController, ghost_controller
 from pb_envs.pacman.maze import NEUTRAL, maze
-from pb_envs.pacman.observations import OBSERVERS, check_obs_type, observation_space
+from pb_envs.pacman.observations import OBS_TYPES, OBSERVERS, observation_space
 from pb_envs.pacman.tables import tables
+from pb_envs.pacman.validation import check_one_of
 
 DECISIONS = ("tick", "junction")
 RENDER_FPS = 30
-
-
-def check_decision(decision: object) -> str:
-    if decision not in DECISIONS:
-        raise ValueError(
-            f"invalid decision {decision!r}: expected one of "
-            f"{', '.join(repr(name) for name in DECISIONS)}"
-        )
-    return str(decision)
 
 
 def check_render_mode(render_mode: object, modes: list[str]) -> None:
@@ -95,7 +87,39 @@ def action_masks(s: GameState) -> np.ndarray:
     return _action_mask_of_node()[s.pacman]
 
 
-class PacManEnv(gym.Env[np.ndarray, np.int64]):
+class RendersGameZero:
+    """``render()`` and ``close()`` for an env that shows game 0 of its ``self.game``.
+
+    The renderer (a pygame canvas) is created on the first ``render()``.
+    """
+
+    render_mode: str | None
+    metadata: ClassVar[dict[str, Any]]
+    game: GameState | None
+    _renderer: Any = None
+
+    def render(self) -> np.ndarray | None:
+        if self.render_mode is None:
+            gym.logger.warn(
+                "render() called without a render_mode: pass render_mode='rgb_array' "
+                "or 'human' when making the env"
+            )
+            return None
+        if self.game is None:
+            raise RuntimeError("call reset() before render()")
+        from pb_envs.pacman.render import PacManRenderer
+
+        if self._renderer is None:
+            self._renderer = PacManRenderer(self.render_mode, self.metadata["render_fps"])
+        return self._renderer.show(self.game, 0)
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+
+class PacManEnv(RendersGameZero, gym.Env[np.ndarray, np.int64]):
     """Ms. Pac-Man vs random ghosts, first level (``PacMan-PB-v0``).
 
     ## Description
@@ -180,8 +204,8 @@ class PacManEnv(gym.Env[np.ndarray, np.int64]):
         ghosts: str | GhostController = "random",
     ):
         check_render_mode(render_mode, self.metadata["render_modes"])
-        self.obs_type = check_obs_type(obs_type)
-        self.decision = check_decision(decision)
+        self.obs_type = check_one_of("obs_type", obs_type, OBS_TYPES)
+        self.decision = check_one_of("decision", decision, DECISIONS)
         self.ghosts = ghost_controller(ghosts)
         self.render_mode = render_mode
         self.observation_space = observation_space(self.obs_type)
@@ -237,26 +261,6 @@ class PacManEnv(gym.Env[np.ndarray, np.int64]):
             self._info(int(ticks[0])),
         )
 
-    def render(self) -> np.ndarray | None:
-        if self.render_mode is None:
-            gym.logger.warn(
-                "render() called without a render_mode: pass render_mode='rgb_array' "
-                "or 'human' to gymnasium.make"
-            )
-            return None
-        if self.game is None:
-            raise RuntimeError("call reset() before render()")
-        from pb_envs.pacman.render import PacManRenderer
-
-        if self._renderer is None:
-            self._renderer = PacManRenderer(self.render_mode, self.metadata["render_fps"])
-        return self._renderer.show(self.game, 0)
-
-    def close(self) -> None:
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
-
 
 class PacManVectorEnv(VectorEnv):
     """``num_envs`` games stepped together in numpy; see :class:`PacManEnv`.
@@ -297,8 +301,8 @@ class PacManVectorEnv(VectorEnv):
             )
         check_render_mode(render_mode, self.metadata["render_modes"])
         self.num_envs = int(num_envs)
-        self.obs_type = check_obs_type(obs_type)
-        self.decision = check_decision(decision)
+        self.obs_type = check_one_of("obs_type", obs_type, OBS_TYPES)
+        self.decision = check_one_of("decision", decision, DECISIONS)
         self.ghosts = ghost_controller(ghosts)
         self.max_episode_steps = max_episode_steps
         self.render_mode = render_mode
@@ -333,17 +337,9 @@ class PacManVectorEnv(VectorEnv):
         self.prev_done = np.zeros(self.num_envs, dtype=np.bool_)
         return self._observe(self.game), self._info(np.zeros(self.num_envs, dtype=np.int64))
 
-    def _validated_actions(self, actions: Any) -> np.ndarray:
-        array = np.asarray(actions)
-        if array.shape != (self.num_envs,) or not np.issubdtype(array.dtype, np.integer):
-            raise invalid_action_error(actions, self.action_space)
-        bad = (array < 0) | (array >= self.single_action_space.n)
-        if bad.any():
-            raise ValueError(
-                f"invalid action {array[bad][0].item()!r} in row {int(np.flatnonzero(bad)[0])}: "
-                f"expected an element of {self.single_action_space}"
-            )
-        return array.astype(np.int64, copy=False)
+    # The classic vector envs' checks and one-line messages (they read only num_envs
+    # and single_action_space).
+    _validated_actions = ClassicVectorEnv._validated_actions
 
     def step(
         self, actions: Any

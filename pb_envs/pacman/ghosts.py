@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from pb_envs.pacman.tables import tables
+from pb_envs.pacman.validation import check_one_of
 
 if TYPE_CHECKING:
     from pb_envs.pacman.engine import GameState
@@ -59,19 +60,10 @@ GHOST_CONTROLLERS: dict[str, GhostController] = {
 
 def ghost_controller(ghosts: Any) -> GhostController:
     """A controller from its name in :data:`GHOST_CONTROLLERS`, or a user callable as is."""
-    if isinstance(ghosts, str):
-        if ghosts not in GHOST_CONTROLLERS:
-            raise ValueError(
-                f"invalid ghosts {ghosts!r}: expected one of "
-                f"{', '.join(repr(name) for name in GHOST_CONTROLLERS)} or a callable"
-            )
-        return GHOST_CONTROLLERS[ghosts]
-    if not callable(ghosts):
-        raise ValueError(
-            f"invalid ghosts {ghosts!r}: expected one of "
-            f"{', '.join(repr(name) for name in GHOST_CONTROLLERS)} or a callable"
-        )
-    return _checked(ghosts)
+    if callable(ghosts):
+        return _checked(ghosts)
+    name = check_one_of("ghosts", ghosts, list(GHOST_CONTROLLERS), more=" or a callable")
+    return GHOST_CONTROLLERS[name]
 
 
 def _checked(controller: GhostController) -> GhostController:

@@ -116,6 +116,13 @@ class Maze:
         """Pills and power pills together."""
         return len(self.pill_nodes)
 
+    def node_at(self, x: int, y: int) -> int:
+        """The index of the node at (x, y) in units (tile (c, r) is (4c, 4r))."""
+        found = np.flatnonzero((self.xy[:, 0] == x) & (self.xy[:, 1] == y))
+        if not len(found):
+            raise ValueError(f"invalid node position ({x}, {y}): not a walkable node of maze A")
+        return int(found[0])
+
     @property
     def max_distance(self) -> int:
         """The graph's diameter: the longest shortest path between two walkable nodes."""

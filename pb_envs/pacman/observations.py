@@ -46,15 +46,6 @@ def observation_space(obs_type: str) -> spaces.Box:
     return spaces.Box(0, 1, (GRID_PLANES, ROWS, COLUMNS), dtype=np.uint8)
 
 
-def check_obs_type(obs_type: object) -> str:
-    if obs_type not in OBS_TYPES:
-        raise ValueError(
-            f"invalid obs_type {obs_type!r}: expected one of "
-            f"{', '.join(repr(name) for name in OBS_TYPES)}"
-        )
-    return str(obs_type)
-
-
 @functools.cache
 def _feature_tables() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Per-node lookups, so that a batch's features take a dozen numpy operations.
