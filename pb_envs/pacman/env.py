@@ -133,7 +133,8 @@ class PacManEnv(RendersGameZero, gym.Env[np.ndarray, np.int64]):
     ## Action space
     ``Discrete(5)`` in the simulator's order: 0 UP, 1 RIGHT, 2 DOWN, 3 LEFT, 4 NEUTRAL
     (keep going). A move into a wall is replaced by her last direction if that is
-    possible, else she stands still; reversing is always allowed.
+    possible, else she stands still (and, as in the simulator, forgets her direction:
+    NEUTRAL then keeps her still); reversing is always allowed.
 
     ## Observation space
     ``obs_type="features"`` (default): ``Box(0, 1, (25,), float32)``, per direction
