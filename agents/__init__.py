@@ -13,9 +13,11 @@ from typing import Any
 from agents.base import IterationRecord, Learner, read_learner_document
 from agents.policyboost import PolicyBoost
 from agents.sampling import Trajectory
+from agents.sarsa import SarsaLambda
 
 LEARNERS: dict[str, type[Learner]] = {
     PolicyBoost.name: PolicyBoost,
+    SarsaLambda.name: SarsaLambda,
 }
 """Every learner by name."""
 
@@ -38,4 +40,13 @@ def load(path: str | os.PathLike) -> Learner:
     return LEARNERS[name].load(path)
 
 
-__all__ = ["LEARNERS", "IterationRecord", "Learner", "PolicyBoost", "Trajectory", "load", "make"]
+__all__ = [
+    "LEARNERS",
+    "IterationRecord",
+    "Learner",
+    "PolicyBoost",
+    "SarsaLambda",
+    "Trajectory",
+    "load",
+    "make",
+]

@@ -9,7 +9,7 @@ import gymnasium as gym
 from tqdm import tqdm
 
 import pb_envs
-from agents.reference import REFERENCE_POLICIES
+from agents.reference import REFERENCE_POLICIES, check_policy_fits
 from pb_bench.rollout import run_episodes
 
 
@@ -51,6 +51,11 @@ def cmd_envs(args: argparse.Namespace) -> int:
 
 
 def cmd_rollout(args: argparse.Namespace) -> int:
+    try:
+        check_policy_fits(args.policy, args.env_id)
+    except ValueError as error:
+        print(f"pb-bench rollout: error: {error}", file=sys.stderr)
+        sys.exit(2)
     env = gym.make_vec(args.env_id, num_envs=args.num_envs)
     policy = REFERENCE_POLICIES[args.policy](env.single_action_space, seed=args.seed)
     with tqdm(total=args.episodes, desc=f"{args.policy} on {args.env_id}", unit="ep") as bar:

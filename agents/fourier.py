@@ -1,0 +1,68 @@
+"""The Fourier basis of Konidaris, Osentoski & Thomas (2011), order n.
+
+Each state variable is scaled to [0, 1] by its bounds (the observation space's, which
+the env docstrings state: Corridor [-1, 11], Mountain Car [-1.2, 0.6] × [-0.07, 0.07],
+Acrobot [-π, π]² × [-4π, 4π] × [-9π, 9π]); a scaled value outside [0, 1] is clipped
+to it. The features are
+
+    φ_i(s) = cos(π c_i · s),   c_i ∈ {0, ..., n}^d,
+
+(n + 1)^d of them (order 3: 4, 16 and 256 for Corridor, Mountain Car and Acrobot),
+c_0 = 0 first (the constant feature), then in lexicographic order. The value-based
+learners keep one weight vector per action over these features.
+
+Per-basis learning rates (Konidaris et al., section 4): α_i = α/‖c_i‖₂, and α for
+c_i = 0; :meth:`FourierBasis.learning_rate_scales` returns the factors 1/‖c_i‖ (1 for
+c_0).
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from agents.base import check_positive_int
+
+
+class FourierBasis:
+    """cos(π c·s) for every c in {0..order}^d, on states scaled by ``low`` and ``high``."""
+
+    def __init__(self, low: np.ndarray, high: np.ndarray, order: int = 3):
+        self.order = check_positive_int("order", order, minimum=0)
+        self.low = np.asarray(low, dtype=np.float64).reshape(-1)
+        self.high = np.asarray(high, dtype=np.float64).reshape(-1)
+        if self.low.shape != self.high.shape:
+            raise ValueError(
+                f"invalid bounds: low has shape {self.low.shape}, high {self.high.shape}"
+            )
+        if not (np.isfinite(self.low).all() and np.isfinite(self.high).all()):
+            raise ValueError(
+                f"invalid bounds [{self.low}, {self.high}]: the Fourier basis needs finite bounds"
+            )
+        if not (self.high > self.low).all():
+            raise ValueError(f"invalid bounds [{self.low}, {self.high}]: expected high > low")
+        self.dimension = len(self.low)
+        self.coefficients = np.array(
+            list(itertools.product(range(self.order + 1), repeat=self.dimension)),
+            dtype=np.float64,
+        )
+        self._frequencies = np.pi * self.coefficients.T  # (d, K), so φ = cos(s @ this)
+
+    @property
+    def n_features(self) -> int:
+        return len(self.coefficients)
+
+    def scale(self, states: np.ndarray) -> np.ndarray:
+        """States mapped to [0, 1]^d by the bounds (clipped)."""
+        states = np.asarray(states, dtype=np.float64)
+        return np.clip((states - self.low) / (self.high - self.low), 0.0, 1.0)
+
+    def features(self, states: np.ndarray) -> np.ndarray:
+        """φ(s) for a batch ``(n, d)`` → ``(n, K)``, or one state ``(d,)`` → ``(K,)``."""
+        return np.cos(self.scale(states) @ self._frequencies)
+
+    def learning_rate_scales(self) -> np.ndarray:
+        """1/‖c_i‖₂ per feature, 1 for c = 0: α_i = α·scale_i (Konidaris et al. 2011)."""
+        norms = np.linalg.norm(self.coefficients, axis=1)
+        return np.where(norms > 0, 1.0 / np.where(norms > 0, norms, 1.0), 1.0)

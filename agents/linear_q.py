@@ -1,0 +1,74 @@
+"""Linear action values over a Fourier basis, and the ε-greedy policy over them.
+
+Q(s, a) = w_a · φ(s): one weight vector per action over the basis features
+(:mod:`agents.fourier`). Shared by Sarsa(λ) and LSPI, which differ only in how they
+set the weights.
+
+The ε-greedy policy splits the greedy mass 1 - ε evenly among tied maximisers (a fresh
+Q = 0 ties every action, and a first-index tie-break would push one action only), and
+gives ε/|A| to every action. The greedy action (``greedy_actions``, deterministic
+evaluation) is the first maximiser.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+
+from agents.fourier import FourierBasis
+
+
+def epsilon_greedy(values: np.ndarray, epsilon: float) -> np.ndarray:
+    """β(·|s) for a batch of action values ``(n, A)``, ties split evenly."""
+    best = values == values.max(axis=1, keepdims=True)
+    greedy = best / best.sum(axis=1, keepdims=True)
+    return (1.0 - epsilon) * greedy + epsilon / values.shape[1]
+
+
+class LinearQ:
+    """Q(s, a) = w_a · φ(s) with ``weights`` of shape ``(n_actions, n_features)``."""
+
+    def __init__(self, basis: FourierBasis, n_actions: int):
+        self.basis = basis
+        self.n_actions = int(n_actions)
+        self.weights = np.zeros((self.n_actions, basis.n_features))
+
+    @classmethod
+    def for_spaces(cls, observation_space: Any, action_space: Any, order: int) -> LinearQ:
+        """Q over an env's spaces: the basis on the observation bounds (module docstring)."""
+        if not isinstance(action_space, spaces.Discrete):
+            raise ValueError(
+                f"invalid env action space {action_space}: linear Q needs a Discrete action space"
+            )
+        if not isinstance(observation_space, spaces.Box):
+            raise ValueError(
+                f"invalid env observation space {observation_space}: the Fourier basis needs a Box"
+            )
+        basis = FourierBasis(observation_space.low, observation_space.high, order)
+        return cls(basis, int(action_space.n))
+
+    def values(self, states: np.ndarray) -> np.ndarray:
+        """Q(s, ·) for a batch, shape ``(n, n_actions)``."""
+        return self.basis.features(states) @ self.weights.T
+
+    def state(self) -> dict[str, Any]:
+        return {
+            "low": self.basis.low.tolist(),
+            "high": self.basis.high.tolist(),
+            "order": self.basis.order,
+            "weights": self.weights.tolist(),
+        }
+
+    @classmethod
+    def from_state(cls, state: dict[str, Any]) -> LinearQ:
+        weights = np.asarray(state["weights"], dtype=np.float64)
+        q = cls(FourierBasis(state["low"], state["high"], int(state["order"])), len(weights))
+        if weights.shape != q.weights.shape:
+            raise ValueError(
+                f"invalid linear Q state: weights of shape {weights.shape}, "
+                f"expected {q.weights.shape}"
+            )
+        q.weights = weights
+        return q

@@ -1,0 +1,259 @@
+"""Sarsa(λ) with a Fourier basis and adaptive step sizes, the paper's value-based baseline.
+
+Section 4.2: "Sarsa(λ) uses the Fourier features [19], and its parameters are set to
+be: γ = 1.0, λ = 0.9, ε = 0.01 with Fourier bases of order 3. The learning rate is
+adaptive as in [9]." [19] is Konidaris, Osentoski & Thomas (2011), [9] Dabney & Barto
+(2012).
+
+Q(s, a) = w_a · φ(s) over the order-3 Fourier basis (:mod:`agents.fourier`,
+:mod:`agents.linear_q`), acting ε-greedily. Per step, with accumulating traces
+(Sutton & Barto, section 12.7, linear Sarsa(λ)):
+
+    e ← γλ e + φ(s, a)
+    δ = r + γ Q(s', a') - Q(s, a)            (δ = r - Q(s, a) when s' is terminal)
+    x = (D e)ᵀ (γ φ(s', a') - φ(s, a))       (x = -(D e)ᵀ φ(s, a) when s' is terminal)
+    if x < 0:  α ← min(α, 1/|x|)             (Dabney & Barto's "alpha bounds")
+    w ← w + α δ D e
+
+where φ(s, a) is φ(s) in the block of action a and zeros elsewhere, and D is the
+diagonal of the per-basis rates 1/‖c_i‖ (1 for c = 0), so that feature i learns at
+α_i = α/‖c_i‖ (Konidaris et al., section 4). α starts at 1.
+
+The bound uses the scaled traces D e. That is what keeps Dabney & Barto's guarantee
+with per-basis rates: the update changes the TD error on the same transition to
+δ(1 + αx), so α ≤ 1/|x| for x < 0 means it shrinks towards zero without changing sign.
+(With the unscaled e the bound would be looser than needed by the factors 1/‖c_i‖ and
+would not be the exact condition.)
+
+An episode ends when the env says so. At a time-limit truncation s' is not terminal: the
+last update bootstraps from Q(s', a') with a' drawn as usual, then the episode stops.
+
+Iterations (``protocol.md``): one iteration is m episodes, run one after another on a
+single env (row 0 of a one-row native vector env), with the weights updated after every
+step, so that Sarsa(λ) sits on the same x-axis as the policy-gradient learners. Each
+episode starts with fresh traces; α carries over between episodes (it only shrinks).
+An iteration's whole time is reported as ``time_sampling``: acting and updating
+interleave.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any, ClassVar
+
+import numpy as np
+
+from agents.base import (
+    Callback,
+    IterationRecord,
+    Learner,
+    check_number,
+    check_positive_int,
+    check_seed,
+)
+from agents.linear_q import LinearQ, epsilon_greedy
+from agents.records import iteration_record
+from agents.sampling import Trajectory, env_horizon, make_vector_env
+
+
+def sarsa_lambda_update(
+    weights: np.ndarray,
+    traces: np.ndarray,
+    rate_scales: np.ndarray,
+    features: np.ndarray,
+    action: int,
+    reward: float,
+    next_features: np.ndarray | None,
+    next_action: int,
+    discount: float,
+    step_size: float,
+) -> tuple[float, float]:
+    """One TD update (module docstring), after ``traces`` already hold φ(s, a).
+
+    ``next_features`` is None when s' is terminal. Updates ``weights`` in place and
+    returns ``(α, δ)``: the bounded step size and the TD error before the update.
+    """
+    scaled_traces = traces * rate_scales
+    if next_features is None:
+        delta = reward - weights[action] @ features
+        x = -(scaled_traces[action] @ features)
+    else:
+        delta = (
+            reward + discount * (weights[next_action] @ next_features) - weights[action] @ features
+        )
+        x = discount * (scaled_traces[next_action] @ next_features) - (
+            scaled_traces[action] @ features
+        )
+    if x < 0.0:
+        step_size = min(step_size, 1.0 / -x)
+    weights += (step_size * delta) * scaled_traces
+    return float(step_size), float(delta)
+
+
+class SarsaLambda(Learner):
+    """Sarsa(λ), order-n Fourier basis, alpha bounds (see the module docstring).
+
+    Hyperparameters, with the paper's defaults (section 4.2):
+
+    - ``order``: the Fourier basis order (3);
+    - ``discount`` γ in [0, 1] (1.0);
+    - ``trace_decay`` λ in [0, 1] (0.9), accumulating traces;
+    - ``epsilon`` ε in [0, 1] (0.01), ε-greedy;
+    - ``initial_step_size``: α before any bound (1.0, Dabney & Barto);
+    - ``n_trajectories`` m (50): episodes per iteration.
+    """
+
+    name: ClassVar[str] = "sarsa"
+
+    def __init__(
+        self,
+        order: int = 3,
+        discount: float = 1.0,
+        trace_decay: float = 0.9,
+        epsilon: float = 0.01,
+        initial_step_size: float = 1.0,
+        n_trajectories: int = 50,
+    ):
+        self.order = check_positive_int("order", order, minimum=0)
+        self.discount = check_number("discount", discount, 0.0, 1.0)
+        self.trace_decay = check_number("trace_decay", trace_decay, 0.0, 1.0)
+        self.epsilon = check_number("epsilon", epsilon, 0.0, 1.0)
+        self.initial_step_size = check_number(
+            "initial_step_size", initial_step_size, 0.0, open_low=True
+        )
+        self.n_trajectories = check_positive_int("n_trajectories", n_trajectories)
+        self.q: LinearQ | None = None
+        self.step_size = self.initial_step_size
+        self._default_rng: np.random.Generator | None = None
+
+    def get_params(self) -> dict[str, Any]:
+        return {
+            "order": self.order,
+            "discount": self.discount,
+            "trace_decay": self.trace_decay,
+            "epsilon": self.epsilon,
+            "initial_step_size": self.initial_step_size,
+            "n_trajectories": self.n_trajectories,
+        }
+
+    # ----- the policy --------------------------------------------------------------
+
+    def _require_q(self) -> LinearQ:
+        if self.q is None:
+            raise RuntimeError("the learner has no policy yet: call learn() or load() first")
+        return self.q
+
+    def action_probabilities(self, observations: np.ndarray) -> np.ndarray:
+        values = self._require_q().values(np.asarray(observations, dtype=np.float64))
+        return epsilon_greedy(values, self.epsilon)
+
+    def greedy_actions(self, observations: np.ndarray) -> np.ndarray:
+        return self._require_q().values(np.asarray(observations, dtype=np.float64)).argmax(axis=1)
+
+    def _choose(self, values: np.ndarray, rng: np.random.Generator) -> tuple[int, float]:
+        """An ε-greedy action for one state's values, and its probability."""
+        probabilities = epsilon_greedy(values[None, :], self.epsilon)[0]
+        cumulative = np.cumsum(probabilities)
+        drawn = np.searchsorted(cumulative, rng.random() * cumulative[-1], side="right")
+        action = int(min(drawn, len(values) - 1))
+        return action, float(probabilities[action])
+
+    # ----- learning ----------------------------------------------------------------
+
+    def learn(
+        self, env: Any, iterations: int, seed: int, callback: Callback | None = None
+    ) -> list[IterationRecord]:
+        seed = check_seed(seed)
+        iterations = check_positive_int("iterations", iterations)
+        env = make_vector_env(env, 1)
+        if env.num_envs != 1:
+            raise ValueError(
+                f"invalid env with {env.num_envs} rows: Sarsa(λ) runs its episodes one after "
+                "another on a one-row vector env"
+            )
+        self.q = LinearQ.for_spaces(
+            env.single_observation_space, env.single_action_space, self.order
+        )
+        self.step_size = self.initial_step_size
+        horizon = env_horizon(env)
+        env_seed, action_seeds = np.random.SeedSequence(seed).spawn(2)
+        rng = np.random.default_rng(action_seeds)
+        self._default_rng = rng
+        first_reset_seed: int | None = int(env_seed.generate_state(1)[0])
+
+        history: list[IterationRecord] = []
+        env_steps = 0
+        started = time.perf_counter()
+        for iteration in range(1, iterations + 1):
+            clock = time.perf_counter()
+            episodes = []
+            for _ in range(self.n_trajectories):
+                episodes.append(self._episode(env, rng, horizon, first_reset_seed))
+                first_reset_seed = None
+            env_steps += sum(e.length for e in episodes)
+            record = iteration_record(
+                iteration, episodes, env_steps, time.perf_counter() - started,
+                time_sampling=time.perf_counter() - clock,
+            )
+            history.append(record)
+            if callback is not None:
+                callback(record, self)
+        return history
+
+    def _episode(
+        self, env: Any, rng: np.random.Generator, horizon: int, reset_seed: int | None
+    ) -> Trajectory:
+        """One episode of online Sarsa(λ) (module docstring)."""
+        q = self.q
+        weights, basis = q.weights, q.basis
+        rate_scales = basis.learning_rate_scales()
+        traces = np.zeros_like(weights)
+        decay = self.discount * self.trace_decay
+        observations, _ = env.reset(seed=reset_seed)
+        state = observations[0]
+        features = basis.features(state)
+        action, probability = self._choose(weights @ features, rng)
+        states, actions, probabilities, rewards = [], [], [], []
+        step_action = np.zeros(1, dtype=np.int64)
+        while True:
+            step_action[0] = action
+            observations, reward, terminated, truncated, _ = env.step(step_action)
+            states.append(state)
+            actions.append(action)
+            probabilities.append(probability)
+            rewards.append(float(reward[0]))
+            traces *= decay
+            traces[action] += features
+            if terminated[0]:
+                self.step_size, _ = sarsa_lambda_update(
+                    weights, traces, rate_scales, features, action, rewards[-1], None, 0,
+                    self.discount, self.step_size,
+                )
+                break
+            state = observations[0]
+            next_features = basis.features(state)
+            next_action, probability = self._choose(weights @ next_features, rng)
+            self.step_size, _ = sarsa_lambda_update(
+                weights, traces, rate_scales, features, action, rewards[-1], next_features,
+                next_action, self.discount, self.step_size,
+            )
+            if truncated[0]:
+                break
+            features, action = next_features, next_action
+        return Trajectory(
+            states=np.array(states),
+            actions=np.array(actions, dtype=np.int64),
+            behaviour_probs=np.array(probabilities),
+            rewards=np.array(rewards),
+            reached_goal=bool(terminated[0]),
+            horizon=horizon,
+        )
+
+    # ----- persistence -------------------------------------------------------------
+
+    def _state(self) -> dict[str, Any]:
+        return {"q": self._require_q().state(), "step_size": self.step_size}
+
+    def _restore(self, state: dict[str, Any]) -> None:
+        self.q = LinearQ.from_state(state["q"])
+        self.step_size = float(state["step_size"])
