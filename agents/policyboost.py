@@ -187,7 +187,8 @@ class PolicyBoost(Learner):
       not meet the learning floors (see the closing notes of the benchmark
       ``benchmarks/policyboost_speed.py``);
     - ``label_scaling``: ``"max_abs"`` (default, the authors' code) or ``"none"``;
-    - ``min_samples_leaf``: LightGBM's ``min_data_in_leaf``, the smallest leaf of a tree;
+    - ``min_leaf_fraction``: the smallest leaf of a tree, as a fraction of the training
+      examples (see :mod:`agents.potential`; the paper does not state one);
     - ``num_threads``: LightGBM threads (1 is fastest for these data sizes on 2 cores);
     - ``demonstrations``: trajectories put into Pool_best at line 1 (section 3.5).
     """
@@ -205,7 +206,7 @@ class PolicyBoost(Learner):
         objective: str = "centralised",
         baseline: str = "mean",
         label_scaling: str = "max_abs",
-        min_samples_leaf: int = 20,
+        min_leaf_fraction: float = 0.005,
         num_threads: int = 1,
         demonstrations: list[Trajectory] | None = None,
     ):
@@ -218,7 +219,9 @@ class PolicyBoost(Learner):
         self.objective = check_choice("objective", objective, OBJECTIVES)
         self.baseline = check_choice("baseline", baseline, BASELINES)
         self.label_scaling = check_choice("label_scaling", label_scaling, LABEL_SCALINGS)
-        self.min_samples_leaf = check_positive_int("min_samples_leaf", min_samples_leaf)
+        self.min_leaf_fraction = check_number(
+            "min_leaf_fraction", min_leaf_fraction, 0.0, 1.0, open_low=True
+        )
         self.num_threads = check_positive_int("num_threads", num_threads)
         self.demonstrations = list(demonstrations or [])
         if not all(isinstance(d, Trajectory) for d in self.demonstrations):
@@ -237,7 +240,7 @@ class PolicyBoost(Learner):
             "objective": self.objective,
             "baseline": self.baseline,
             "label_scaling": self.label_scaling,
-            "min_samples_leaf": self.min_samples_leaf,
+            "min_leaf_fraction": self.min_leaf_fraction,
             "num_threads": self.num_threads,
         }
 
@@ -253,7 +256,7 @@ class PolicyBoost(Learner):
             n_actions,
             initial_value=INITIAL_POTENTIAL,
             max_depth=self.tree_depth,
-            min_samples_leaf=self.min_samples_leaf,
+            min_leaf_fraction=self.min_leaf_fraction,
             num_threads=self.num_threads,
         )
 

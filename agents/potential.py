@@ -18,9 +18,19 @@ caller holding Ψ from k trees ago bring it up to date cheaply.
 
 Tree size. The paper's "tree depth" (100) is LightGBM's ``max_depth``. So that depth,
 not LightGBM's leaf cap, limits a tree, ``num_leaves`` is set for every fit to
-⌈n / min_samples_leaf⌉, the most leaves a tree on n examples can have (capped at
-LightGBM's maximum, 131072). Setting it to the maximum outright would give the same
-trees but costs seconds per fit in LightGBM's per-leaf allocations.
+⌈n / min_leaf⌉, the most leaves a tree on n examples can have (capped at LightGBM's
+maximum, 131072); setting it to the maximum outright gives the same trees but costs
+seconds per fit in LightGBM's per-leaf allocations. The smallest leaf, min_leaf
+(LightGBM's ``min_data_in_leaf``), is a fraction of the examples, ``min_leaf_fraction``
+(default 0.005, so a tree has at most 200 leaves): the paper's WEKA trees stopped
+splitting by a relative criterion too (a node's variance below a fraction of the
+root's). A fixed leaf size does not fit both ends of a run: on Mountain Car the
+training set shrinks from 140,000 examples (70 unfinished trajectories of 2,000 steps)
+to under 10,000, and 20-example leaves then grow trees of thousands of leaves that make
+sampling 30 times slower without learning faster (measured: 180 steps after 50
+iterations in 660 s, against 150 after 45 in 56 s with the fraction). Features are
+binned by LightGBM (255 bins per feature, its default), which bounds how finely one
+tree can split a feature.
 """
 
 from __future__ import annotations
@@ -41,13 +51,13 @@ class TreePotential:
         n_actions: int,
         initial_value: float = 1.0,
         max_depth: int = 100,
-        min_samples_leaf: int = 20,
+        min_leaf_fraction: float = 0.005,
         num_threads: int = 1,
     ):
         self.n_actions = int(n_actions)
         self.initial_value = float(initial_value)
         self.max_depth = int(max_depth)
-        self.min_samples_leaf = int(min_samples_leaf)
+        self.min_leaf_fraction = float(min_leaf_fraction)
         self.num_threads = int(num_threads)
         self._header: str | None = None
         self._trees: list[str] = []
@@ -60,16 +70,15 @@ class TreePotential:
     def tree_params(self, labels: np.ndarray, step_size: float, seed: int) -> dict:
         """The LightGBM parameters of one fit (see the module docstring for the leaf count)."""
         n_examples = len(labels)
+        min_leaf = max(1, math.ceil(self.min_leaf_fraction * n_examples))
         return {
             "objective": "regression",
             "boosting": "gbdt",
             "learning_rate": step_size,
             "boost_from_average": False,
             "max_depth": self.max_depth,
-            "num_leaves": int(
-                min(LIGHTGBM_MAX_LEAVES, max(2, math.ceil(n_examples / self.min_samples_leaf)))
-            ),
-            "min_data_in_leaf": self.min_samples_leaf,
+            "num_leaves": int(min(LIGHTGBM_MAX_LEAVES, max(2, math.ceil(n_examples / min_leaf)))),
+            "min_data_in_leaf": min_leaf,
             "min_sum_hessian_in_leaf": 0.0,
             "lambda_l2": 0.0,
             "num_threads": self.num_threads,
@@ -148,20 +157,23 @@ class TreePotential:
         """Ψ(s, a) for every state and action, shape ``(n_states, n_actions)``."""
         return self.initial_value + self.increment(states, since=0)
 
-    def increment(self, states: np.ndarray, since: int) -> np.ndarray:
-        """Σ_{t > since} η_t·h_t(s, a): what Ψ gained since it had ``since`` trees.
+    def increment(self, states: np.ndarray, since: int, until: int | None = None) -> np.ndarray:
+        """Σ η_t·h_t(s, a) over the trees after the first ``since`` (up to ``until``).
 
-        One LightGBM call over all states and actions, whatever the number of trees.
+        What Ψ gained since it had ``since`` trees; one LightGBM call over all states
+        and actions, whatever the number of trees.
         """
         states = np.asarray(states, dtype=np.float64)
         n = len(states)
-        if self._booster is None or since >= self.n_trees or n == 0:
+        until = self.n_trees if until is None else min(until, self.n_trees)
+        if self._booster is None or since >= until or n == 0:
             return np.zeros((n, self.n_actions))
         inputs = self.features(
             np.repeat(states.reshape(n, -1), self.n_actions, axis=0),
             np.tile(np.arange(self.n_actions), n),
         )
         raw = self._booster.predict(
-            inputs, raw_score=True, start_iteration=since, num_threads=self.num_threads
+            inputs, raw_score=True, start_iteration=since, num_iteration=until - since,
+            num_threads=self.num_threads,
         )
         return raw.reshape(n, self.n_actions)

@@ -113,7 +113,7 @@ def test_merged_potential_equals_the_sum_of_its_trees():
     rng = np.random.default_rng(1)
     states = rng.uniform(-1, 1, size=(600, 2))
     actions = rng.integers(0, 3, size=600)
-    potential = TreePotential(3, initial_value=1.0, max_depth=100, min_samples_leaf=5)
+    potential = TreePotential(3, initial_value=1.0, max_depth=100, min_leaf_fraction=0.01)
     trees = []
     for k in range(4):
         labels = np.sin((k + 1) * states[:, 0]) * (actions - 1) + states[:, 1] ** 2
@@ -134,9 +134,9 @@ def test_tree_depth_binds_not_the_leaf_cap():
     states = rng.uniform(0, 1, size=(4000, 1))
     actions = np.zeros(4000, dtype=np.int64)
     labels = rng.normal(size=4000)
-    shallow = TreePotential(1, max_depth=3, min_samples_leaf=1)
+    shallow = TreePotential(1, max_depth=3, min_leaf_fraction=1e-9)
     shallow.fit_tree(states, actions, labels, 1.0, seed=0)
-    deep = TreePotential(1, max_depth=100, min_samples_leaf=1)
+    deep = TreePotential(1, max_depth=100, min_leaf_fraction=1e-9)
     tree = deep.fit_tree(states, actions, labels, 1.0, seed=0)
     assert shallow._booster.dump_model()["tree_info"][0]["num_leaves"] == 8
     # Noise labels with 1-example leaves: a depth-100 tree splits down to LightGBM's
