@@ -41,5 +41,8 @@ def _register() -> None:
 
 _register()
 
-ENV_IDS: tuple[str, ...] = tuple(CLASSIC_ENVS)
+CLASSIC_ENV_IDS: tuple[str, ...] = tuple(CLASSIC_ENVS)
+"""The paper's three classic domains (goal tasks scored in steps to goal)."""
+
+ENV_IDS: tuple[str, ...] = (*CLASSIC_ENV_IDS, PACMAN_ID)
 """Every id this package registers, in the order the leaderboard shows them."""

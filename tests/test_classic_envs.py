@@ -32,7 +32,7 @@ def placed(env_id: str, state, seed: int = 0, **kwargs) -> gym.Env:
     return env
 
 
-@pytest.mark.parametrize("env_id", pb_envs.ENV_IDS)
+@pytest.mark.parametrize("env_id", pb_envs.CLASSIC_ENV_IDS)
 def test_check_env_passes_without_warnings(env_id):
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -40,7 +40,7 @@ def test_check_env_passes_without_warnings(env_id):
     assert [str(w.message) for w in caught] == []
 
 
-@pytest.mark.parametrize("env_id", pb_envs.ENV_IDS)
+@pytest.mark.parametrize("env_id", pb_envs.CLASSIC_ENV_IDS)
 def test_registration_and_native_vector_env(env_id):
     single_class, vector_class, horizon = CLASSES[env_id]
     assert env_id in gym.registry
@@ -249,7 +249,7 @@ def centre_seeking(env_id, observation, step):
     return 1  # Mountain Car and Acrobot without a push stay near the bottom
 
 
-@pytest.mark.parametrize("env_id", pb_envs.ENV_IDS)
+@pytest.mark.parametrize("env_id", pb_envs.CLASSIC_ENV_IDS)
 def test_time_limit_truncates_at_the_horizon(env_id):
     horizon = CLASSES[env_id][2]
     env = gym.make(env_id)
@@ -263,7 +263,7 @@ def test_time_limit_truncates_at_the_horizon(env_id):
         assert truncated == (step == horizon)
 
 
-@pytest.mark.parametrize("env_id", pb_envs.ENV_IDS)
+@pytest.mark.parametrize("env_id", pb_envs.CLASSIC_ENV_IDS)
 def test_same_seed_same_trajectory(env_id):
     def trajectory(seed):
         env = gym.make(env_id)
@@ -280,7 +280,7 @@ def test_same_seed_same_trajectory(env_id):
     assert not np.array_equal(trajectory(42)[0], trajectory(43)[0])
 
 
-@pytest.mark.parametrize("env_id", pb_envs.ENV_IDS)
+@pytest.mark.parametrize("env_id", pb_envs.CLASSIC_ENV_IDS)
 def test_fixed_start_reuses_the_start_until_reseeded(env_id):
     env = gym.make(env_id, fixed_start=True)
     first, _ = env.reset(seed=1)
@@ -300,7 +300,7 @@ def test_fixed_start_reuses_the_start_until_reseeded(env_id):
     np.testing.assert_array_equal(starts[0], first)
 
 
-@pytest.mark.parametrize("env_id", pb_envs.ENV_IDS)
+@pytest.mark.parametrize("env_id", pb_envs.CLASSIC_ENV_IDS)
 def test_invalid_action_is_a_one_line_error_and_changes_nothing(env_id):
     env = gym.make(env_id).unwrapped
     env.reset(seed=0)
@@ -316,7 +316,7 @@ def test_invalid_action_is_a_one_line_error_and_changes_nothing(env_id):
         assert env.np_random.bit_generator.state == generator_state
 
 
-@pytest.mark.parametrize("env_id", pb_envs.ENV_IDS)
+@pytest.mark.parametrize("env_id", pb_envs.CLASSIC_ENV_IDS)
 def test_human_render_opens_a_window(env_id):
     import pygame
 

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 import pb_envs
 
-env_ids = st.sampled_from(pb_envs.ENV_IDS)
+env_ids = st.sampled_from(pb_envs.CLASSIC_ENV_IDS)
 seeds = st.integers(0, 2**32 - 1)
 
 

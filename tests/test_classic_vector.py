@@ -23,7 +23,7 @@ def goal_seeking_actions(env_id: str, observations: np.ndarray, rng: np.random.G
     return np.where(rng.random(len(greedy)) < 0.2, random, greedy)
 
 
-@pytest.mark.parametrize("env_id", pb_envs.ENV_IDS)
+@pytest.mark.parametrize("env_id", pb_envs.CLASSIC_ENV_IDS)
 @pytest.mark.parametrize("fixed_start", [False, True])
 def test_one_row_reproduces_the_single_env_across_autoresets(env_id, fixed_start):
     # Short horizons, so that both terminations and truncations happen.
@@ -53,7 +53,7 @@ def test_one_row_reproduces_the_single_env_across_autoresets(env_id, fixed_start
     assert ends["terminated"] >= 2 and ends["truncated"] >= 2
 
 
-@pytest.mark.parametrize("env_id", pb_envs.ENV_IDS)
+@pytest.mark.parametrize("env_id", pb_envs.CLASSIC_ENV_IDS)
 def test_each_row_follows_the_single_env_dynamics(env_id):
     n = 64
     vector = gym.make_vec(env_id, num_envs=n)
@@ -78,7 +78,7 @@ def test_each_row_follows_the_single_env_dynamics(env_id):
         assert (rewards[row], terminated[row], truncated[row]) == (reward, done, cut)
 
 
-@pytest.mark.parametrize("env_id", pb_envs.ENV_IDS)
+@pytest.mark.parametrize("env_id", pb_envs.CLASSIC_ENV_IDS)
 def test_next_step_autoreset_restarts_only_the_ended_rows(env_id):
     n = 200
     vector = gym.make_vec(env_id, num_envs=n)
@@ -115,7 +115,7 @@ def start_box(env_id):
     }[env_id]
 
 
-@pytest.mark.parametrize("env_id", pb_envs.ENV_IDS)
+@pytest.mark.parametrize("env_id", pb_envs.CLASSIC_ENV_IDS)
 def test_vector_truncates_at_the_horizon(env_id):
     horizon = gym.spec(env_id).max_episode_steps
     n = 20
@@ -137,7 +137,7 @@ def test_vector_truncates_at_the_horizon(env_id):
             assert ((observations >= low) & (observations <= high)).all()
 
 
-@pytest.mark.parametrize("env_id", pb_envs.ENV_IDS)
+@pytest.mark.parametrize("env_id", pb_envs.CLASSIC_ENV_IDS)
 def test_fixed_start_vector_rows_share_one_start(env_id):
     vector = gym.make_vec(env_id, num_envs=5, max_episode_steps=3, fixed_start=True)
     first, _ = vector.reset(seed=1)
@@ -153,7 +153,7 @@ def test_fixed_start_vector_rows_share_one_start(env_id):
     np.testing.assert_array_equal(single.reset(seed=1)[0], first[0])
 
 
-@pytest.mark.parametrize("env_id", pb_envs.ENV_IDS)
+@pytest.mark.parametrize("env_id", pb_envs.CLASSIC_ENV_IDS)
 def test_same_seed_same_vector_trajectory(env_id):
     def run(seed):
         vector = gym.make_vec(env_id, num_envs=8)
@@ -169,7 +169,7 @@ def test_same_seed_same_vector_trajectory(env_id):
     assert not np.array_equal(run(3), run(4))
 
 
-@pytest.mark.parametrize("env_id", pb_envs.ENV_IDS)
+@pytest.mark.parametrize("env_id", pb_envs.CLASSIC_ENV_IDS)
 def test_invalid_vector_actions_are_one_line_errors_and_change_nothing(env_id):
     n = 1000
     vector = gym.make_vec(env_id, num_envs=n)
@@ -198,7 +198,7 @@ def test_invalid_vector_actions_are_one_line_errors_and_change_nothing(env_id):
         assert (vector.steps == 0).all()
 
 
-@pytest.mark.parametrize("env_id", pb_envs.ENV_IDS)
+@pytest.mark.parametrize("env_id", pb_envs.CLASSIC_ENV_IDS)
 def test_vector_rgb_frames_one_per_row(env_id):
     vector = gym.make_vec(env_id, num_envs=3, render_mode="rgb_array")
     vector.reset(seed=0)

@@ -10,10 +10,10 @@ import pb_envs
 from pb_bench.cli import main
 
 
-def test_envs_lists_the_three_ids_with_their_horizons(capsys):
+def test_envs_lists_every_id_with_its_horizon(capsys):
     assert main(["envs"]) == 0
     out = capsys.readouterr().out
-    for env_id, horizon in zip(pb_envs.ENV_IDS, (200, 2000, 2000), strict=True):
+    for env_id, horizon in zip(pb_envs.ENV_IDS, (200, 2000, 2000, 4000), strict=True):
         assert re.search(rf"^{env_id}\s+horizon\s+{horizon}\b", out, re.MULTILINE)
 
 

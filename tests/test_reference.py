@@ -27,7 +27,7 @@ def load_benchmark():
     return module
 
 
-@pytest.mark.parametrize("env_id", pb_envs.ENV_IDS)
+@pytest.mark.parametrize("env_id", pb_envs.CLASSIC_ENV_IDS)
 def test_loader_returns_the_stored_numbers(env_id):
     stored = json.loads(REFERENCE_PATH.read_text())[env_id]
     reference = optimal_steps(env_id)
