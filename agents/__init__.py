@@ -11,6 +11,7 @@ import os
 from typing import Any
 
 from agents.base import IterationRecord, Learner, read_learner_document
+from agents.lspi import LSPI
 from agents.policyboost import PolicyBoost
 from agents.sampling import Trajectory
 from agents.sarsa import SarsaLambda
@@ -18,6 +19,7 @@ from agents.sarsa import SarsaLambda
 LEARNERS: dict[str, type[Learner]] = {
     PolicyBoost.name: PolicyBoost,
     SarsaLambda.name: SarsaLambda,
+    LSPI.name: LSPI,
 }
 """Every learner by name."""
 
@@ -42,6 +44,7 @@ def load(path: str | os.PathLike) -> Learner:
 
 __all__ = [
     "LEARNERS",
+    "LSPI",
     "IterationRecord",
     "Learner",
     "PolicyBoost",

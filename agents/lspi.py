@@ -1,0 +1,316 @@
+"""LSPI (Lagoudakis & Parr 2003) with an order-3 Fourier basis, the paper's batch baseline.
+
+Section 4.2: "LSPI is a batch reinforcement learning algorithm and its parameters are
+set to be: γ = 1.0, ε = 0.01 with Fourier bases of order 3."
+
+Q(s, a) = w_a · φ(s) over the Fourier basis (:mod:`agents.fourier`,
+:mod:`agents.linear_q`); φ(s, a) is φ(s) in the block of action a, zeros elsewhere.
+
+## One iteration (``protocol.md``)
+1. Sample m trajectories in lockstep (:func:`agents.sampling.sample_trajectories`) with
+   the ε-greedy policy over the current Q (ties split evenly; the first iteration's
+   Q = 0 makes it uniform). The policy is fixed during sampling, so lockstep rows are
+   exactly m independent rollouts.
+2. Add their transitions (s, a, r, s') to the sample set. s' of step t is the state of
+   step t + 1; the last step of a goal-reaching trajectory has a terminal s'
+   (φ(s', ·) = 0); the last step of a truncated one is dropped, since the sampler does
+   not keep the state after the time limit (one transition in 2000). The set keeps the
+   newest ``max_samples`` transitions (default 50,000: the last 25 unfinished
+   trajectories of Mountain Car or Acrobot, more once episodes are short; with
+   Acrobot's 256 features per action its cached features take 200 MB).
+3. Policy iteration: from the current weights, repeat LSTDQ with π(s') the greedy
+   action (first maximiser) of the last weights, until ‖w_new - w‖₂ ≤ ``tolerance``·
+   max(1, ‖w‖₂) (relative, because with γ = 1 the values are of the order of the
+   episode length) or ``max_policy_iterations`` solves.
+
+## LSTDQ
+    A = (1/n) Σ φ(s, a) (φ(s, a) - γ φ(s', π(s')))ᵀ + ρ I,   b = (1/n) Σ φ(s, a) r,
+    w = A⁻¹ b                                                  (np.linalg.solve)
+
+The means (1/n) leave the solution of the unregularised system unchanged and make
+ρ = ``ridge`` independent of the sample count. A is built block by block with matrix
+products: block (a, a) is Σ φφᵀ over the samples of action a, block (a, a') takes
+-γ Σ φ(s) φ(s')ᵀ over the samples of action a whose s' is non-terminal and has
+π(s') = a'.
+
+What the ridge does with γ = 1: without discounting A is singular whenever no sample
+ends at the goal in some direction of weight space (the constant features: φ(s, a) -
+φ(s', π(s')) cancels there), since the value of never finishing is unbounded. The ridge
+acts there like a discount of about 1 - ρ: those values stay finite, of order r̄/ρ.
+Where the samples determine Q, ρ changes it by a relative O(ρ‖A⁻¹‖). The default
+ρ = 1e-2 (an effective horizon of about 100 steps on the undetermined directions) was
+chosen by measurement: with ρ = 1e-4 (1e-3) LSPI got stuck for good in a policy that
+never exits on 1 (1) of 5 Corridor seeds and 1 (0) of 4 Mountain Car seeds at m = 5,
+because values of order -1/ρ in the looping region swamp what a 4- or 16-feature basis
+can represent; with 1e-2 every one of those seeds learned.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any, ClassVar
+
+import numpy as np
+
+from agents.base import (
+    Callback,
+    IterationRecord,
+    Learner,
+    check_number,
+    check_positive_int,
+    check_seed,
+)
+from agents.linear_q import LinearQ, epsilon_greedy
+from agents.records import iteration_record
+from agents.sampling import Trajectory, make_vector_env, sample_trajectories
+
+
+def lstdq_fixed_terms(
+    features: np.ndarray, actions: np.ndarray, rewards: np.ndarray, n_actions: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """The policy-independent sums of LSTDQ: Σ φ(s, a) φ(s, a)ᵀ and Σ φ(s, a) r.
+
+    Computed once per sample set and reused by every solve of policy iteration.
+    """
+    k = features.shape[1]
+    a_matrix = np.zeros((n_actions * k, n_actions * k))
+    b_vector = np.zeros(n_actions * k)
+    for a in range(n_actions):
+        rows = actions == a
+        block = slice(a * k, (a + 1) * k)
+        phi = features[rows]
+        a_matrix[block, block] = phi.T @ phi
+        b_vector[block] = phi.T @ rewards[rows]
+    return a_matrix, b_vector
+
+
+def lstdq(
+    features: np.ndarray,
+    actions: np.ndarray,
+    rewards: np.ndarray,
+    next_features: np.ndarray,
+    next_actions: np.ndarray,
+    terminal: np.ndarray,
+    n_actions: int,
+    discount: float,
+    ridge: float,
+    fixed_terms: tuple[np.ndarray, np.ndarray] | None = None,
+) -> np.ndarray:
+    """LSTDQ's weights (module docstring), shape ``(n_actions, n_features)``.
+
+    ``features[i]`` is φ(s_i), ``next_features[i]`` φ(s'_i) (ignored where
+    ``terminal[i]``), ``next_actions[i]`` π(s'_i); ``fixed_terms`` is
+    :func:`lstdq_fixed_terms` of the same samples, if already computed.
+    """
+    n, k = features.shape
+    if fixed_terms is None:
+        fixed_terms = lstdq_fixed_terms(features, actions, rewards, n_actions)
+    a_matrix, b_vector = fixed_terms[0].copy(), fixed_terms[1] / n
+    live = ~terminal
+    for a in range(n_actions):
+        rows = (actions == a) & live
+        for next_a in range(n_actions):
+            pairs = rows & (next_actions == next_a)
+            if pairs.any():
+                a_matrix[a * k : (a + 1) * k, next_a * k : (next_a + 1) * k] -= discount * (
+                    features[pairs].T @ next_features[pairs]
+                )
+    a_matrix /= n
+    a_matrix[np.diag_indices_from(a_matrix)] += ridge
+    return np.linalg.solve(a_matrix, b_vector).reshape(n_actions, k)
+
+
+class _SampleSet:
+    """The newest ``capacity`` transitions, with their cached features."""
+
+    def __init__(self, capacity: int):
+        self.capacity = capacity
+        self.columns: dict[str, np.ndarray] | None = None
+
+    def add(self, columns: dict[str, np.ndarray]) -> None:
+        if self.columns is not None:
+            columns = {
+                key: np.concatenate((self.columns[key], value)) for key, value in columns.items()
+            }
+        self.columns = {key: value[-self.capacity :] for key, value in columns.items()}
+
+    def __len__(self) -> int:
+        return 0 if self.columns is None else len(self.columns["actions"])
+
+
+def transitions(trajectories: list[Trajectory]) -> dict[str, np.ndarray]:
+    """(s, a, r, s', terminal) of every trajectory (module docstring, step 2)."""
+    parts: dict[str, list[np.ndarray]] = {
+        "states": [], "actions": [], "rewards": [], "next_states": [], "terminal": []
+    }
+    for t in trajectories:
+        keep = t.length if t.reached_goal else t.length - 1
+        if keep <= 0:
+            continue
+        next_states = np.concatenate((t.states[1:], t.states[-1:]))  # last one: terminal
+        terminal = np.zeros(t.length, dtype=np.bool_)
+        terminal[-1] = t.reached_goal
+        parts["states"].append(t.states[:keep])
+        parts["actions"].append(t.actions[:keep])
+        parts["rewards"].append(t.rewards[:keep])
+        parts["next_states"].append(next_states[:keep])
+        parts["terminal"].append(terminal[:keep])
+    return {key: np.concatenate(value) for key, value in parts.items() if value}
+
+
+class LSPI(Learner):
+    """LSPI with LSTDQ on an order-n Fourier basis (see the module docstring).
+
+    Hyperparameters, with the paper's defaults (section 4.2) where it gives them:
+
+    - ``order``: the Fourier basis order (3);
+    - ``discount`` γ in [0, 1] (1.0);
+    - ``epsilon`` ε in [0, 1] (0.01), ε-greedy sampling;
+    - ``n_trajectories`` m (50): trajectories added per iteration;
+    - ``max_samples`` (50,000): the sample-set cap, newest kept;
+    - ``ridge`` ρ >= 0 (1e-2): added to the diagonal of the mean-normalised A;
+    - ``tolerance`` (1e-3): relative weight change that ends policy iteration;
+    - ``max_policy_iterations`` (10): LSTDQ solves per iteration at most.
+    """
+
+    name: ClassVar[str] = "lspi"
+
+    def __init__(
+        self,
+        order: int = 3,
+        discount: float = 1.0,
+        epsilon: float = 0.01,
+        n_trajectories: int = 50,
+        max_samples: int = 50_000,
+        ridge: float = 1e-2,
+        tolerance: float = 1e-3,
+        max_policy_iterations: int = 10,
+    ):
+        self.order = check_positive_int("order", order, minimum=0)
+        self.discount = check_number("discount", discount, 0.0, 1.0)
+        self.epsilon = check_number("epsilon", epsilon, 0.0, 1.0)
+        self.n_trajectories = check_positive_int("n_trajectories", n_trajectories)
+        self.max_samples = check_positive_int("max_samples", max_samples)
+        self.ridge = check_number("ridge", ridge, 0.0)
+        self.tolerance = check_number("tolerance", tolerance, 0.0, open_low=True)
+        self.max_policy_iterations = check_positive_int(
+            "max_policy_iterations", max_policy_iterations
+        )
+        self.q: LinearQ | None = None
+        self.policy_iterations: list[int] = []
+        self._default_rng: np.random.Generator | None = None
+
+    def get_params(self) -> dict[str, Any]:
+        return {
+            "order": self.order,
+            "discount": self.discount,
+            "epsilon": self.epsilon,
+            "n_trajectories": self.n_trajectories,
+            "max_samples": self.max_samples,
+            "ridge": self.ridge,
+            "tolerance": self.tolerance,
+            "max_policy_iterations": self.max_policy_iterations,
+        }
+
+    # ----- the policy --------------------------------------------------------------
+
+    def _require_q(self) -> LinearQ:
+        if self.q is None:
+            raise RuntimeError("the learner has no policy yet: call learn() or load() first")
+        return self.q
+
+    def action_probabilities(self, observations: np.ndarray) -> np.ndarray:
+        values = self._require_q().values(np.asarray(observations, dtype=np.float64))
+        return epsilon_greedy(values, self.epsilon)
+
+    def greedy_actions(self, observations: np.ndarray) -> np.ndarray:
+        return self._require_q().values(np.asarray(observations, dtype=np.float64)).argmax(axis=1)
+
+    def _sampling_policy(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        values = self.q.values(states)
+        return epsilon_greedy(values, self.epsilon), values
+
+    # ----- learning ----------------------------------------------------------------
+
+    def learn(
+        self, env: Any, iterations: int, seed: int, callback: Callback | None = None
+    ) -> list[IterationRecord]:
+        seed = check_seed(seed)
+        iterations = check_positive_int("iterations", iterations)
+        env = make_vector_env(env, self.n_trajectories)
+        self.q = LinearQ.for_spaces(
+            env.single_observation_space, env.single_action_space, self.order
+        )
+        self.policy_iterations = []
+        env_seed, action_seeds = np.random.SeedSequence(seed).spawn(2)
+        rng = np.random.default_rng(action_seeds)
+        self._default_rng = rng
+        samples = _SampleSet(self.max_samples)
+
+        history: list[IterationRecord] = []
+        env_steps = 0
+        started = time.perf_counter()
+        for iteration in range(1, iterations + 1):
+            clock = time.perf_counter()
+            sampled = sample_trajectories(
+                env, self._sampling_policy, self.n_trajectories, rng,
+                seed=int(env_seed.generate_state(1)[0]) if iteration == 1 else None,
+            )
+            time_sampling = time.perf_counter() - clock
+
+            clock = time.perf_counter()
+            fresh = transitions(sampled)
+            if fresh:
+                basis = self.q.basis
+                samples.add({
+                    "features": basis.features(fresh["states"]),
+                    "actions": fresh["actions"],
+                    "rewards": fresh["rewards"],
+                    "next_features": basis.features(fresh["next_states"]),
+                    "terminal": fresh["terminal"],
+                })
+            if len(samples):
+                self.policy_iterations.append(self._policy_iteration(samples.columns))
+            time_fit = time.perf_counter() - clock
+
+            env_steps += sum(t.length for t in sampled)
+            record = iteration_record(
+                iteration, sampled, env_steps, time.perf_counter() - started,
+                time_sampling=time_sampling, time_fit=time_fit,
+            )
+            history.append(record)
+            if callback is not None:
+                callback(record, self)
+        return history
+
+    def _policy_iteration(self, columns: dict[str, np.ndarray]) -> int:
+        """Step 3 of the module docstring; returns the number of LSTDQ solves."""
+        weights = self.q.weights
+        fixed = lstdq_fixed_terms(
+            columns["features"], columns["actions"], columns["rewards"], self.q.n_actions
+        )
+        solves = 0
+        while solves < self.max_policy_iterations:
+            next_actions = (columns["next_features"] @ weights.T).argmax(axis=1)
+            new_weights = lstdq(
+                columns["features"], columns["actions"], columns["rewards"],
+                columns["next_features"], next_actions, columns["terminal"],
+                self.q.n_actions, self.discount, self.ridge, fixed_terms=fixed,
+            )
+            solves += 1
+            change = np.linalg.norm(new_weights - weights)
+            threshold = self.tolerance * max(1.0, float(np.linalg.norm(weights)))
+            weights = new_weights
+            if change <= threshold:
+                break
+        self.q.weights = weights
+        return solves
+
+    # ----- persistence -------------------------------------------------------------
+
+    def _state(self) -> dict[str, Any]:
+        return {"q": self._require_q().state(), "policy_iterations": self.policy_iterations}
+
+    def _restore(self, state: dict[str, Any]) -> None:
+        self.q = LinearQ.from_state(state["q"])
+        self.policy_iterations = [int(k) for k in state["policy_iterations"]]
