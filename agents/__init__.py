@@ -13,6 +13,7 @@ from typing import Any
 from agents.base import IterationRecord, Learner, read_learner_document
 from agents.lspi import LSPI
 from agents.policyboost import PolicyBoost
+from agents.reinforce import TabularReinforce
 from agents.sampling import Trajectory
 from agents.sarsa import SarsaLambda
 
@@ -20,6 +21,7 @@ LEARNERS: dict[str, type[Learner]] = {
     PolicyBoost.name: PolicyBoost,
     SarsaLambda.name: SarsaLambda,
     LSPI.name: LSPI,
+    TabularReinforce.name: TabularReinforce,
 }
 """Every learner by name."""
 
@@ -49,6 +51,7 @@ __all__ = [
     "Learner",
     "PolicyBoost",
     "SarsaLambda",
+    "TabularReinforce",
     "Trajectory",
     "load",
     "make",

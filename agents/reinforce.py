@@ -1,0 +1,222 @@
+"""REINFORCE (Williams 1992) with a tabular softmax policy, the paper's linear baseline.
+
+Section 4.2: "we further employ REINFORCE with same parameters: η = 0.1, ε = 0, while
+the tabular representation [31] is used for REINFORCE."
+
+## Representation
+The continuous state is discretised on a regular grid over the observation bounds
+(the env's Box, as its docstring states), ``bins`` cells per dimension (a state on or
+beyond a bound falls in the edge cell); the policy is a softmax over preferences
+θ[cell, a], all 0 at the start, with ε-greedy exploration:
+
+    π(a|s) = exp θ[c(s), a] / Σ_b exp θ[c(s), b],      β = (1 - ε)·π + ε/|A|.
+
+``bins = 10`` by default: Corridor's [-1, 11] gets cells of width 1.2 (six mean steps)
+with a boundary at x = 5, where the optimal action changes; Mountain Car gets 100
+cells and Acrobot 10^4, about as many cells as a 50-trajectory iteration can visit
+repeatedly (a finer grid leaves most cells with a handful of visits per iteration).
+
+## Update (one per iteration, on the m trajectories just sampled)
+With R(τ) the paper's trajectory reward (:attr:`agents.sampling.Trajectory.trajectory_reward`)
+and the mean baseline b = (1/m) Σ_i R(τ_i):
+
+    θ[c, a] += (η/m) Σ_i (R(τ_i) - b) Σ_t 1[c(s_t) = c] · w_t · (1[a = a_t] - π(a|s_t))
+
+where w_t = (1 - ε)·π(a_t|s_t)/β(a_t|s_t) makes the sum the gradient of log β when
+ε > 0 (w_t = 1 at the paper's ε = 0, the issue's update). The factor 1/m makes it the
+REINFORCE estimate of the gradient of the expected R(τ) (paper, section 3.1).
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any, ClassVar
+
+import numpy as np
+from gymnasium import spaces
+
+from agents.base import (
+    Callback,
+    IterationRecord,
+    Learner,
+    check_number,
+    check_positive_int,
+    check_seed,
+)
+from agents.policyboost import behaviour_probabilities, softmax
+from agents.records import iteration_record
+from agents.sampling import Trajectory, make_vector_env, sample_trajectories
+
+
+class Grid:
+    """A regular grid of ``bins`` cells per dimension over ``[low, high]``."""
+
+    def __init__(self, low: np.ndarray, high: np.ndarray, bins: int):
+        self.low = np.asarray(low, dtype=np.float64).reshape(-1)
+        self.high = np.asarray(high, dtype=np.float64).reshape(-1)
+        if not (np.isfinite(self.low).all() and np.isfinite(self.high).all()):
+            raise ValueError(
+                f"invalid bounds [{self.low}, {self.high}]: a grid needs finite bounds"
+            )
+        if self.low.shape != self.high.shape or not (self.high > self.low).all():
+            raise ValueError(f"invalid bounds [{self.low}, {self.high}]: expected high > low")
+        self.bins = int(bins)
+        self.n_cells = self.bins ** len(self.low)
+        self._strides = self.bins ** np.arange(len(self.low))
+
+    def cells(self, states: np.ndarray) -> np.ndarray:
+        """The cell index of every state of a batch ``(n, d)``."""
+        scaled = (np.asarray(states, dtype=np.float64) - self.low) / (self.high - self.low)
+        index = np.clip(np.floor(scaled * self.bins).astype(np.int64), 0, self.bins - 1)
+        return index @ self._strides
+
+
+def reinforce_update(
+    preferences: np.ndarray,
+    cells: list[np.ndarray],
+    actions: list[np.ndarray],
+    trajectory_rewards: np.ndarray,
+    step_size: float,
+    epsilon: float,
+) -> None:
+    """The update of the module docstring, in place on ``preferences`` (cells, actions)."""
+    m = len(trajectory_rewards)
+    advantages = trajectory_rewards - trajectory_rewards.mean()
+    gradient = np.zeros_like(preferences)
+    n_actions = preferences.shape[1]
+    for advantage, c, a in zip(advantages, cells, actions, strict=True):
+        policy = softmax(preferences[c])
+        steps = np.arange(len(a))
+        chosen = policy[steps, a]
+        weight = (1.0 - epsilon) * chosen / ((1.0 - epsilon) * chosen + epsilon / n_actions)
+        score = -policy * weight[:, None]
+        score[steps, a] += weight
+        np.add.at(gradient, c, advantage * score)
+    preferences += (step_size / m) * gradient
+
+
+class TabularReinforce(Learner):
+    """REINFORCE on a tabular softmax policy (see the module docstring).
+
+    Hyperparameters, with the paper's defaults (section 4.2):
+
+    - ``step_size`` η > 0 (0.1);
+    - ``epsilon`` ε in [0, 1] (0);
+    - ``n_trajectories`` m >= 1 (50);
+    - ``bins`` >= 1, grid cells per state dimension (10, justified in the module docstring).
+    """
+
+    name: ClassVar[str] = "reinforce"
+
+    def __init__(
+        self,
+        step_size: float = 0.1,
+        epsilon: float = 0.0,
+        n_trajectories: int = 50,
+        bins: int = 10,
+    ):
+        self.step_size = check_number("step_size", step_size, 0.0, open_low=True)
+        self.epsilon = check_number("epsilon", epsilon, 0.0, 1.0)
+        self.n_trajectories = check_positive_int("n_trajectories", n_trajectories)
+        self.bins = check_positive_int("bins", bins)
+        self.grid: Grid | None = None
+        self.preferences: np.ndarray | None = None
+        self._default_rng: np.random.Generator | None = None
+
+    def get_params(self) -> dict[str, Any]:
+        return {
+            "step_size": self.step_size,
+            "epsilon": self.epsilon,
+            "n_trajectories": self.n_trajectories,
+            "bins": self.bins,
+        }
+
+    # ----- the policy --------------------------------------------------------------
+
+    def _table(self, observations: np.ndarray) -> np.ndarray:
+        if self.grid is None:
+            raise RuntimeError("the learner has no policy yet: call learn() or load() first")
+        return self.preferences[self.grid.cells(observations)]
+
+    def action_probabilities(self, observations: np.ndarray) -> np.ndarray:
+        return behaviour_probabilities(softmax(self._table(observations)), self.epsilon)
+
+    def greedy_actions(self, observations: np.ndarray) -> np.ndarray:
+        return self._table(observations).argmax(axis=1)
+
+    def _sampling_policy(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        preferences = self._table(states)
+        return behaviour_probabilities(softmax(preferences), self.epsilon), preferences
+
+    # ----- learning ----------------------------------------------------------------
+
+    def learn(
+        self, env: Any, iterations: int, seed: int, callback: Callback | None = None
+    ) -> list[IterationRecord]:
+        seed = check_seed(seed)
+        iterations = check_positive_int("iterations", iterations)
+        env = make_vector_env(env, self.n_trajectories)
+        if not isinstance(env.single_action_space, spaces.Discrete):
+            raise ValueError(
+                f"invalid env action space {env.single_action_space}: tabular REINFORCE "
+                "needs a Discrete action space"
+            )
+        space = env.single_observation_space
+        if not isinstance(space, spaces.Box):
+            raise ValueError(f"invalid env observation space {space}: a grid needs a Box")
+        self.grid = Grid(space.low, space.high, self.bins)
+        self.preferences = np.zeros((self.grid.n_cells, int(env.single_action_space.n)))
+        env_seed, action_seeds = np.random.SeedSequence(seed).spawn(2)
+        rng = np.random.default_rng(action_seeds)
+        self._default_rng = rng
+
+        history: list[IterationRecord] = []
+        env_steps = 0
+        started = time.perf_counter()
+        for iteration in range(1, iterations + 1):
+            clock = time.perf_counter()
+            sampled: list[Trajectory] = sample_trajectories(
+                env, self._sampling_policy, self.n_trajectories, rng,
+                seed=int(env_seed.generate_state(1)[0]) if iteration == 1 else None,
+            )
+            time_sampling = time.perf_counter() - clock
+            clock = time.perf_counter()
+            reinforce_update(
+                self.preferences,
+                [self.grid.cells(t.states) for t in sampled],
+                [t.actions for t in sampled],
+                np.array([t.trajectory_reward for t in sampled]),
+                self.step_size,
+                self.epsilon,
+            )
+            time_fit = time.perf_counter() - clock
+            env_steps += sum(t.length for t in sampled)
+            record = iteration_record(
+                iteration, sampled, env_steps, time.perf_counter() - started,
+                time_sampling=time_sampling, time_fit=time_fit,
+            )
+            history.append(record)
+            if callback is not None:
+                callback(record, self)
+        return history
+
+    # ----- persistence -------------------------------------------------------------
+
+    def _state(self) -> dict[str, Any]:
+        if self.grid is None:
+            raise RuntimeError("the learner has no policy yet: call learn() or load() first")
+        return {
+            "low": self.grid.low.tolist(),
+            "high": self.grid.high.tolist(),
+            "preferences": self.preferences.tolist(),
+        }
+
+    def _restore(self, state: dict[str, Any]) -> None:
+        self.grid = Grid(state["low"], state["high"], self.bins)
+        preferences = np.asarray(state["preferences"], dtype=np.float64)
+        if preferences.ndim != 2 or len(preferences) != self.grid.n_cells:
+            raise ValueError(
+                f"invalid REINFORCE state: preferences of shape {preferences.shape}, "
+                f"expected ({self.grid.n_cells}, n_actions)"
+            )
+        self.preferences = preferences
