@@ -12,6 +12,7 @@ from typing import Any
 
 from agents.base import IterationRecord, Learner, read_learner_document
 from agents.lspi import LSPI
+from agents.nppg import NPPG
 from agents.policyboost import PolicyBoost
 from agents.reinforce import TabularReinforce
 from agents.sampling import Trajectory
@@ -22,6 +23,7 @@ LEARNERS: dict[str, type[Learner]] = {
     SarsaLambda.name: SarsaLambda,
     LSPI.name: LSPI,
     TabularReinforce.name: TabularReinforce,
+    NPPG.name: NPPG,
 }
 """Every learner by name."""
 
@@ -47,6 +49,7 @@ def load(path: str | os.PathLike) -> Learner:
 __all__ = [
     "LEARNERS",
     "LSPI",
+    "NPPG",
     "IterationRecord",
     "Learner",
     "PolicyBoost",

@@ -1,0 +1,250 @@
+"""NPPG, non-parametric policy gradient (Kersting & Driessens 2008; paper section 2.3).
+
+The policy is g(Ψ(s, ·)) for a potential Ψ = Σ_t η_t h_t of LightGBM regression trees,
+the same merged potential as PolicyBoost's (:mod:`agents.potential`), from Ψ0 = 0. It
+differs from PolicyBoost in its gradient: the policy gradient theorem's
+
+    ∇_Ψ ρ(π_Ψ) = ∫ d^π(s) Σ_a Q^π(s, a) ∇_Ψ π_Ψ(a|s) ds        (section 2.3)
+
+estimated point-wise on the state-action pairs of the current iteration's trajectories
+only (no pools):
+
+    grad(s_t, a_t) = Q̂(s_t, a_t) · ∂π(a_t|s_t)/∂Ψ(s_t, a_t)
+                   = Q̂(s_t, a_t) · π(a_t|s_t)(1 - π(a_t|s_t))    (Eq. 3, Gibbs policy)
+
+with Q̂(s_t, a_t) = Σ_{k >= t} r_k, the undiscounted (γ = 1) reward-to-go of the
+trajectory, and π the current Gibbs policy (without exploration). Then h_t is a
+least-squares tree fitted to these examples and Ψ_t = Ψ_{t-1} + η_t h_t with
+η_t = η/√t for the t-th tree.
+
+Sampling from d^π. Only the last ⌈``stationary_rate``·H⌉ steps of each trajectory
+give examples (H the env's horizon): the first steps of a trajectory that runs to the
+time limit are a burn-in from the start distribution, not the stationary one. A
+trajectory shorter than that contributes all its steps. This is the authors' "stationary
+rate" (0.7, 0.3, 0.5 for Mountain Car, Acrobot, Corridor).
+
+Exploration. The trajectories are sampled ε-greedily, β = (1 - ε)·π + ε/|A|, and the
+sampler stores β(a_t|s_t) of every action taken (``Trajectory.behaviour_probs``). The
+labels use π as NPPG does (no importance correction).
+
+## Policy families, and the continuous version
+The policy enters the learner only through a family object with two methods:
+``probabilities(preferences)`` (the policy, from Ψ's values) and
+``gradient(preferences, actions)`` (∂π(a_t|s_t)/∂Ψ at the taken actions).
+:class:`GibbsFamily` is the discrete case (Eq. 3). The Gaussian policy for continuous
+actions (the helicopter) plugs in as a family whose potential is Ψ(s), one output per
+action dimension (a :class:`~agents.potential.TreePotential` with ``n_actions = 1`` per
+dimension, the paper's independent inputs), with ∂π/∂Ψ = 2π(a|s)(a - Ψ(s))/σ²
+(Eq. 4) and sampling a ~ N(Ψ(s), σ²); the labels and the boosting loop stay as here.
+It is written with the helicopter env, which does not exist yet.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any, ClassVar
+
+import numpy as np
+from gymnasium import spaces
+
+from agents.base import (
+    Callback,
+    IterationRecord,
+    Learner,
+    check_number,
+    check_positive_int,
+    check_seed,
+)
+from agents.policyboost import behaviour_probabilities, softmax
+from agents.potential import TreePotential
+from agents.records import iteration_record
+from agents.sampling import Trajectory, make_vector_env, sample_trajectories
+
+INITIAL_POTENTIAL = 0.0  # Ψ = Σ_t h_t, nothing before the first tree (section 2.3)
+
+
+class GibbsFamily:
+    """π(a|s) = exp Ψ(s, a) / Σ_b exp Ψ(s, b), over discrete actions."""
+
+    def probabilities(self, preferences: np.ndarray) -> np.ndarray:
+        return softmax(preferences)
+
+    def gradient(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        """∂π(a_t|s_t)/∂Ψ(s_t, a_t) = π(1 - π), Eq. 3."""
+        chosen = softmax(preferences)[np.arange(len(actions)), actions]
+        return chosen * (1.0 - chosen)
+
+
+def reward_to_go(rewards: np.ndarray) -> np.ndarray:
+    """Q̂_t = Σ_{k >= t} r_k (γ = 1)."""
+    return np.cumsum(rewards[::-1])[::-1]
+
+
+def nppg_examples(
+    trajectories: list[Trajectory],
+    stationary_rate: float,
+    family: GibbsFamily,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The point-wise gradient examples (states, actions, labels) of the module docstring.
+
+    Each trajectory's ``preferences`` must hold Ψ of the current policy on its states
+    (the sampler records them).
+    """
+    states, actions, labels = [], [], []
+    for t in trajectories:
+        keep = min(t.length, math.ceil(stationary_rate * t.horizon))
+        steps = slice(t.length - keep, t.length)
+        q_hat = reward_to_go(t.rewards)[steps]
+        gradient = family.gradient(t.preferences[steps], t.actions[steps])
+        states.append(t.states[steps])
+        actions.append(t.actions[steps])
+        labels.append(q_hat * gradient)
+    return np.concatenate(states), np.concatenate(actions), np.concatenate(labels)
+
+
+class NPPG(Learner):
+    """NPPG on LightGBM regression trees, discrete actions (see the module docstring).
+
+    Hyperparameters. The paper tuned NPPG per domain (section 4.2; the named
+    configurations in ``agents/configs/nppg.toml``); the constructor defaults are its
+    Mountain Car setting, the domain it lists first:
+
+    - ``step_size`` η > 0 (0.1): the t-th tree gets η/√t;
+    - ``epsilon`` ε in [0, 1] (0.2), ε-greedy exploration;
+    - ``stationary_rate`` in (0, 1] (0.7): the share of the horizon whose last steps
+      give examples;
+    - ``n_trajectories`` m (50), sampled per iteration;
+    - ``tree_depth`` (100), ``min_leaf_fraction`` (0.005), ``num_threads`` (1): the
+      trees, with PolicyBoost's defaults (:mod:`agents.potential`).
+    """
+
+    name: ClassVar[str] = "nppg"
+
+    def __init__(
+        self,
+        step_size: float = 0.1,
+        epsilon: float = 0.2,
+        stationary_rate: float = 0.7,
+        n_trajectories: int = 50,
+        tree_depth: int = 100,
+        min_leaf_fraction: float = 0.005,
+        num_threads: int = 1,
+    ):
+        self.step_size = check_number("step_size", step_size, 0.0, open_low=True)
+        self.epsilon = check_number("epsilon", epsilon, 0.0, 1.0)
+        self.stationary_rate = check_number(
+            "stationary_rate", stationary_rate, 0.0, 1.0, open_low=True
+        )
+        self.n_trajectories = check_positive_int("n_trajectories", n_trajectories)
+        self.tree_depth = check_positive_int("tree_depth", tree_depth)
+        self.min_leaf_fraction = check_number(
+            "min_leaf_fraction", min_leaf_fraction, 0.0, 1.0, open_low=True
+        )
+        self.num_threads = check_positive_int("num_threads", num_threads)
+        self.family = GibbsFamily()
+        self.potential: TreePotential | None = None
+        self._default_rng: np.random.Generator | None = None
+
+    def get_params(self) -> dict[str, Any]:
+        return {
+            "step_size": self.step_size,
+            "epsilon": self.epsilon,
+            "stationary_rate": self.stationary_rate,
+            "n_trajectories": self.n_trajectories,
+            "tree_depth": self.tree_depth,
+            "min_leaf_fraction": self.min_leaf_fraction,
+            "num_threads": self.num_threads,
+        }
+
+    # ----- the policy --------------------------------------------------------------
+
+    def _require_potential(self) -> TreePotential:
+        if self.potential is None:
+            raise RuntimeError("the learner has no policy yet: call learn() or load() first")
+        return self.potential
+
+    def _new_potential(self, n_actions: int) -> TreePotential:
+        return TreePotential(
+            n_actions,
+            initial_value=INITIAL_POTENTIAL,
+            max_depth=self.tree_depth,
+            min_leaf_fraction=self.min_leaf_fraction,
+            num_threads=self.num_threads,
+        )
+
+    def action_probabilities(self, observations: np.ndarray) -> np.ndarray:
+        preferences = self._require_potential().values(np.asarray(observations, dtype=np.float64))
+        return behaviour_probabilities(self.family.probabilities(preferences), self.epsilon)
+
+    def greedy_actions(self, observations: np.ndarray) -> np.ndarray:
+        preferences = self._require_potential().values(np.asarray(observations, dtype=np.float64))
+        return preferences.argmax(axis=1)
+
+    def _sampling_policy(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        preferences = self.potential.values(states)
+        probabilities = self.family.probabilities(preferences)
+        return behaviour_probabilities(probabilities, self.epsilon), preferences
+
+    # ----- learning ----------------------------------------------------------------
+
+    def learn(
+        self, env: Any, iterations: int, seed: int, callback: Callback | None = None
+    ) -> list[IterationRecord]:
+        seed = check_seed(seed)
+        iterations = check_positive_int("iterations", iterations)
+        env = make_vector_env(env, self.n_trajectories)
+        if not isinstance(env.single_action_space, spaces.Discrete):
+            raise ValueError(
+                f"invalid env action space {env.single_action_space}: this NPPG's Gibbs "
+                "policy needs a Discrete action space"
+            )
+        self.potential = self._new_potential(int(env.single_action_space.n))
+        env_seed, action_seeds, tree_seeds = np.random.SeedSequence(seed).spawn(3)
+        action_rng = np.random.default_rng(action_seeds)
+        tree_rng = np.random.default_rng(tree_seeds)
+        self._default_rng = action_rng
+
+        history: list[IterationRecord] = []
+        env_steps = 0
+        started = time.perf_counter()
+        for iteration in range(1, iterations + 1):
+            clock = time.perf_counter()
+            sampled = sample_trajectories(
+                env, self._sampling_policy, self.n_trajectories, action_rng,
+                seed=int(env_seed.generate_state(1)[0]) if iteration == 1 else None,
+            )
+            time_sampling = time.perf_counter() - clock
+
+            clock = time.perf_counter()
+            states, actions, labels = nppg_examples(sampled, self.stationary_rate, self.family)
+            time_labels = time.perf_counter() - clock
+
+            clock = time.perf_counter()
+            tree_index = self.potential.n_trees + 1
+            self.potential.fit_tree(
+                states, actions, labels,
+                step_size=self.step_size / math.sqrt(tree_index),
+                seed=int(tree_rng.integers(0, 2**31 - 1)),
+            )
+            time_fit = time.perf_counter() - clock
+
+            env_steps += sum(t.length for t in sampled)
+            record = iteration_record(
+                iteration, sampled, env_steps, time.perf_counter() - started,
+                time_sampling=time_sampling, time_labels=time_labels, time_fit=time_fit,
+            )
+            history.append(record)
+            if callback is not None:
+                callback(record, self)
+        return history
+
+    # ----- persistence -------------------------------------------------------------
+
+    def _state(self) -> dict[str, Any]:
+        potential = self._require_potential()
+        return {"n_actions": potential.n_actions, "model": potential.model_string()}
+
+    def _restore(self, state: dict[str, Any]) -> None:
+        self.potential = self._new_potential(int(state["n_actions"]))
+        self.potential.load_model_string(state["model"])

@@ -1,0 +1,93 @@
+"""Every baseline behind the common interface: registry, named configs, bad input, round trips."""
+
+import numpy as np
+import pytest
+
+import agents
+import pb_envs  # noqa: F401  (registers the env ids)
+from agents.configs import available, named_params
+
+BASELINES = ("nppg", "reinforce", "sarsa", "lspi")
+
+
+def test_every_baseline_is_registered_and_built_by_name():
+    for name in BASELINES:
+        learner = agents.make(name)
+        assert learner.name == name and isinstance(learner, agents.Learner)
+        assert type(learner)(**learner.get_params()).get_params() == learner.get_params()
+
+
+def test_unknown_learner_names_are_clear_errors():
+    with pytest.raises(ValueError, match="unknown learner 'sarsa-lambda': expected one of"):
+        agents.make("sarsa-lambda")
+    with pytest.raises(ValueError, match="unknown learner 'q'"):
+        named_params("q", "MountainCar-PB-v0")
+
+
+@pytest.mark.parametrize(
+    ("name", "params", "message"),
+    [
+        ("nppg", {"step_size": 0.0}, "invalid step_size 0.0"),
+        ("nppg", {"stationary_rate": 1.5}, "invalid stationary_rate 1.5"),
+        ("nppg", {"epsilon": -0.1}, "invalid epsilon -0.1"),
+        ("reinforce", {"bins": 0}, "invalid bins 0"),
+        ("reinforce", {"n_trajectories": 2.5}, "invalid n_trajectories 2.5"),
+        ("sarsa", {"trace_decay": 1.1}, "invalid trace_decay 1.1"),
+        ("sarsa", {"order": -1}, "invalid order -1"),
+        ("sarsa", {"initial_step_size": 0}, "invalid initial_step_size 0"),
+        ("lspi", {"ridge": -1e-3}, "invalid ridge -0.001"),
+        ("lspi", {"max_policy_iterations": 0}, "invalid max_policy_iterations 0"),
+        ("lspi", {"discount": 2}, "invalid discount 2"),
+    ],
+)
+def test_bad_hyperparameters_are_clear_errors(name, params, message):
+    with pytest.raises(ValueError, match=message):
+        agents.make(name, **params)
+
+
+@pytest.mark.parametrize("name", BASELINES)
+def test_bad_seeds_envs_and_unlearned_policies_are_clear_errors(name):
+    learner = agents.make(name, n_trajectories=2)
+    with pytest.raises(TypeError, match="invalid seed '1'"):
+        learner.learn("CorridorWorld-PB-v0", 1, seed="1")
+    with pytest.raises(ValueError, match="unknown env id 'Pong-v5'"):
+        learner.learn("Pong-v5", 1, seed=0)
+    with pytest.raises(RuntimeError, match="no policy yet"):
+        learner.action_probabilities(np.zeros((1, 1)))
+
+
+@pytest.mark.parametrize("name", BASELINES)
+def test_save_and_load_round_trip_exactly_through_agents_load(name, tmp_path):
+    learner = agents.make(name, n_trajectories=3)
+    history = learner.learn("CorridorWorld-PB-v0", 2, seed=3)
+    assert [r.iteration for r in history] == [1, 2]
+    assert history[-1].env_steps >= history[0].env_steps > 0
+    learner.save(tmp_path / f"{name}.json")
+    loaded = agents.load(tmp_path / f"{name}.json")
+    assert type(loaded) is type(learner) and loaded.get_params() == learner.get_params()
+    states = np.linspace(-1.0, 11.0, 97)[:, None]
+    assert np.array_equal(loaded.action_probabilities(states), learner.action_probabilities(states))
+    assert np.array_equal(loaded.greedy_actions(states), learner.greedy_actions(states))
+    assert np.allclose(learner.action_probabilities(states).sum(axis=1), 1.0, atol=1e-12)
+
+
+def test_nppg_named_configurations_are_the_papers():
+    assert set(available("nppg")) == {"MountainCar-PB-v0", "Acrobot-PB-v0", "CorridorWorld-PB-v0"}
+    assert named_params("nppg", "MountainCar-PB-v0") == {
+        "step_size": 0.1, "epsilon": 0.2, "stationary_rate": 0.7,
+    }
+    assert named_params("nppg", "Acrobot-PB-v0") == {
+        "step_size": 0.08, "epsilon": 0.1, "stationary_rate": 0.3,
+    }
+    assert named_params("nppg", "CorridorWorld-PB-v0") == {
+        "step_size": 0.05, "epsilon": 0.1, "stationary_rate": 0.5,
+    }
+    learner = agents.make("nppg", **named_params("nppg", "Acrobot-PB-v0"))
+    assert learner.step_size == 0.08
+
+
+def test_missing_named_configurations_are_clear_errors():
+    with pytest.raises(ValueError, match="no named configuration of 'nppg' for 'PacMan-PB-v0'"):
+        named_params("nppg", "PacMan-PB-v0")
+    with pytest.raises(ValueError, match="'sarsa' has no named configurations"):
+        named_params("sarsa", "MountainCar-PB-v0")
