@@ -1,10 +1,18 @@
 """Acrobot as the PolicyBoost authors ran it (``Acrobot-PB-v0``); the manual is
-:class:`AcrobotEnv`'s docstring."""
+:class:`AcrobotEnv`'s docstring.
+
+The transition is :func:`acrobot_transition`, compiled by numba (a runtime dependency
+for this): the four semi-implicit Euler sub-steps are about 200 arithmetic operations,
+which written as numpy operations on a batch cost about a microsecond each at the
+learners' batch sizes, more than Gymnasium's whole ``Acrobot-v1`` step per row. One
+compiled loop over the rows does them all in one call.
+"""
 
 from __future__ import annotations
 
 from typing import Any, ClassVar
 
+import numba
 import numpy as np
 from gymnasium import spaces
 
@@ -52,46 +60,7 @@ class AcrobotDynamics(BatchedDynamics):
     def transition(
         self, states: np.ndarray, actions: np.ndarray, rng: np.random.Generator
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        m1, m2, l1, lc1, lc2 = LINK_MASS_1, LINK_MASS_2, LINK_LENGTH_1, LINK_COM_1, LINK_COM_2
-        i1, i2, g = LINK_MOI_1, LINK_MOI_2, GRAVITY
-        torque = actions - 1.0
-        theta1, theta2, dtheta1, dtheta2 = states.T
-        for _ in range(SUBSTEPS):
-            cos2, sin2 = np.cos(theta2), np.sin(theta2)
-            d1 = m1 * lc1**2 + m2 * (l1**2 + lc2**2 + 2 * l1 * lc2 * cos2) + i1 + i2
-            d2 = m2 * (lc2**2 + l1 * lc2 * cos2) + i2
-            phi2 = m2 * lc2 * g * np.cos(theta1 + theta2 - np.pi / 2)
-            phi1 = (
-                -m2 * l1 * lc2 * dtheta2**2 * sin2
-                + self.coupling_sign * m2 * l1 * lc2 * dtheta1 * dtheta2 * sin2
-                + (m1 * lc1 + m2 * l1) * g * np.cos(theta1 - np.pi / 2)
-                + phi2
-            )
-            ddtheta2 = (
-                torque + d2 / d1 * phi1 - m2 * l1 * lc2 * dtheta1**2 * sin2 - phi2
-            ) / (m2 * lc2**2 + i2 - d2**2 / d1)
-            ddtheta1 = -(d2 * ddtheta2 + phi1) / d1
-            # Semi-implicit Euler: velocities first, then angles with the new velocities.
-            dtheta1 = dtheta1 + ddtheta1 * DT
-            dtheta2 = dtheta2 + ddtheta2 * DT
-            theta1 = theta1 + dtheta1 * DT
-            theta2 = theta2 + dtheta2 * DT
-        # minimum(maximum(...)) is np.clip without its Python-level overhead, and the
-        # masked writes below are np.where without building its full arrays: the same values.
-        next_states = np.empty_like(states)
-        next_states[:, 0] = theta1
-        next_states[:, 1] = theta2
-        next_states[:, 2] = np.minimum(np.maximum(dtheta1, -MAX_VEL_1), MAX_VEL_1)
-        next_states[:, 3] = np.minimum(np.maximum(dtheta2, -MAX_VEL_2), MAX_VEL_2)
-        # Angles are clamped at ±π with their velocity zeroed, not wrapped.
-        for angle, velocity in ((1, 3), (0, 2)):
-            over = np.abs(next_states[:, angle]) > np.pi
-            if over.any():
-                next_states[over, angle] = np.sign(next_states[over, angle]) * np.pi
-                next_states[over, velocity] = 0.0
-        terminated = tip_height(next_states[:, 0], next_states[:, 1]) > GOAL_HEIGHT
-        rewards = terminated * 2.0 - 1.0
-        return next_states, rewards, terminated
+        return acrobot_transition(states, actions, self.coupling_sign)
 
     def draw(self, surface: Any, state: np.ndarray) -> None:
         from pb_envs.rendering import import_pygame
@@ -115,9 +84,66 @@ class AcrobotDynamics(BatchedDynamics):
         pygame.draw.circle(surface, (204, 0, 0), tip, 5)
 
 
-def tip_height(theta1: np.ndarray, theta2: np.ndarray) -> np.ndarray:
-    """Height of the tip above the pivot: -(l1·cos θ1 + l2·cos(θ1 + θ2))."""
+@numba.njit(cache=True)
+def tip_height(theta1: np.ndarray | float, theta2: np.ndarray | float) -> np.ndarray | float:
+    """Height of the tip above the pivot: -(l1·cos θ1 + l2·cos(θ1 + θ2)), of floats or arrays."""
     return -(LINK_LENGTH_1 * np.cos(theta1) + LINK_LENGTH_2 * np.cos(theta1 + theta2))
+
+
+@numba.njit(cache=True)
+def acrobot_transition(
+    states: np.ndarray, actions: np.ndarray, coupling_sign: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """One step of every row: the sub-steps, clips, clamps, goal test and reward.
+
+    The equations of :class:`AcrobotEnv`'s docstring, each evaluated as written there,
+    left to right (the order the hand-checked test steps follow).
+    """
+    m1, m2, l1, lc1, lc2 = LINK_MASS_1, LINK_MASS_2, LINK_LENGTH_1, LINK_COM_1, LINK_COM_2
+    i1, i2, g = LINK_MOI_1, LINK_MOI_2, GRAVITY
+    next_states = np.empty_like(states)
+    rewards = np.empty(len(states))
+    terminated = np.empty(len(states), dtype=np.bool_)
+    for row in range(len(states)):
+        theta1, theta2 = states[row, 0], states[row, 1]
+        dtheta1, dtheta2 = states[row, 2], states[row, 3]
+        torque = actions[row] - 1.0
+        for _ in range(SUBSTEPS):
+            cos2, sin2 = np.cos(theta2), np.sin(theta2)
+            d1 = m1 * lc1**2 + m2 * (l1**2 + lc2**2 + 2 * l1 * lc2 * cos2) + i1 + i2
+            d2 = m2 * (lc2**2 + l1 * lc2 * cos2) + i2
+            phi2 = m2 * lc2 * g * np.cos(theta1 + theta2 - np.pi / 2)
+            phi1 = (
+                -m2 * l1 * lc2 * dtheta2**2 * sin2
+                + coupling_sign * m2 * l1 * lc2 * dtheta1 * dtheta2 * sin2
+                + (m1 * lc1 + m2 * l1) * g * np.cos(theta1 - np.pi / 2)
+                + phi2
+            )
+            ddtheta2 = (
+                torque + d2 / d1 * phi1 - m2 * l1 * lc2 * dtheta1**2 * sin2 - phi2
+            ) / (m2 * lc2**2 + i2 - d2**2 / d1)
+            ddtheta1 = -(d2 * ddtheta2 + phi1) / d1
+            # Semi-implicit Euler: velocities first, then angles with the new velocities.
+            dtheta1 = dtheta1 + ddtheta1 * DT
+            dtheta2 = dtheta2 + ddtheta2 * DT
+            theta1 = theta1 + dtheta1 * DT
+            theta2 = theta2 + dtheta2 * DT
+        dtheta1 = min(max(dtheta1, -MAX_VEL_1), MAX_VEL_1)
+        dtheta2 = min(max(dtheta2, -MAX_VEL_2), MAX_VEL_2)
+        # Angles are clamped at ±π with their velocity zeroed, not wrapped.
+        if abs(theta2) > np.pi:
+            theta2 = np.sign(theta2) * np.pi
+            dtheta2 = 0.0
+        if abs(theta1) > np.pi:
+            theta1 = np.sign(theta1) * np.pi
+            dtheta1 = 0.0
+        next_states[row, 0] = theta1
+        next_states[row, 1] = theta2
+        next_states[row, 2] = dtheta1
+        next_states[row, 3] = dtheta2
+        terminated[row] = tip_height(theta1, theta2) > GOAL_HEIGHT
+        rewards[row] = terminated[row] * 2.0 - 1.0
+    return next_states, rewards, terminated
 
 
 class AcrobotEnv(ClassicEnv):
@@ -186,7 +212,7 @@ class AcrobotEnv(ClassicEnv):
 
 
 class AcrobotVectorEnv(ClassicVectorEnv):
-    """``num_envs`` Acrobots stepped together in numpy; see :class:`AcrobotEnv`."""
+    """``num_envs`` Acrobots stepped together; see :class:`AcrobotEnv`."""
 
     metadata: ClassVar[dict[str, Any]] = {**ClassicVectorEnv.metadata, "render_fps": 15}
 

@@ -9,6 +9,16 @@ equations by construction, and both draw from their generator in the same order:
 the start state at a reset, then the transition noise of each step. With the same
 seed, ``num_envs=1`` therefore reproduces the single env's trajectory exactly.
 
+Speed. Each domain's transition is a loop over the rows compiled by numba (a runtime
+dependency), and so are the vector env's action check and episode clocks: at the
+batch sizes the learners use (tens of rows) a numpy operation costs about a
+microsecond of call overhead whatever it computes, so a step written as numpy
+operations costs its number of operations, while one compiled call does the whole
+step. Random draws stay numpy draws from the env's generator, made before the
+compiled call, so the random stream is the one numpy code would draw. The kernels
+are compiled at their first call and cached next to the module (numba's
+``cache=True``), so only the first process after an install or an edit compiles.
+
 Start states. ``fixed_start=False`` (the default, the "paper" protocol of
 ``protocol.md``) draws a fresh start state at every reset. ``fixed_start=True`` (the
 "authors" protocol: the authors' code drew one start state per run) draws one start
@@ -22,6 +32,7 @@ from __future__ import annotations
 from typing import Any, ClassVar
 
 import gymnasium as gym
+import numba
 import numpy as np
 from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
@@ -35,7 +46,8 @@ class BatchedDynamics:
 
     Subclasses set the class attributes and implement :meth:`sample_starts`,
     :meth:`transition` and :meth:`draw`. States are float64 arrays of shape ``(n, d)``;
-    actions are int64 arrays of shape ``(n,)``.
+    actions are int64 arrays of shape ``(n,)``. :meth:`transition` is a thin call of
+    a numba kernel that loops over the rows (see the module docstring).
     """
 
     observation_space: spaces.Box
@@ -190,6 +202,7 @@ class ClassicVectorEnv(VectorEnv):
         self.states: np.ndarray | None = None
         self.steps = np.zeros(self.num_envs, dtype=np.int64)
         self.prev_done = np.zeros(self.num_envs, dtype=np.bool_)
+        self._num_prev_done = 0
         self._fixed_start_state: np.ndarray | None = None
 
     def _starts(self, n: int, reseeded: bool) -> np.ndarray:
@@ -206,6 +219,7 @@ class ClassicVectorEnv(VectorEnv):
         self.states = self._starts(self.num_envs, reseeded=seed is not None)
         self.steps = np.zeros(self.num_envs, dtype=np.int64)
         self.prev_done = np.zeros(self.num_envs, dtype=np.bool_)
+        self._num_prev_done = 0
         return self.dynamics.observe(self.states), {}
 
     def _validated_actions(self, actions: Any) -> np.ndarray:
@@ -217,9 +231,8 @@ class ClassicVectorEnv(VectorEnv):
                 f"an integer array of shape ({self.num_envs},) with elements of "
                 f"{self.single_action_space}"
             )
-        if array.min() < 0 or array.max() >= self.single_action_space.n:
-            bad = (array < 0) | (array >= self.single_action_space.n)
-            row = int(np.flatnonzero(bad)[0])
+        row = first_invalid_row(array, self.single_action_space.n)
+        if row >= 0:
             raise ValueError(
                 f"invalid action {int(array[row])} in row {row}: "
                 f"expected an element of {self.single_action_space}"
@@ -233,29 +246,26 @@ class ClassicVectorEnv(VectorEnv):
             raise RuntimeError("call reset() before step()")
         actions = self._validated_actions(actions)
         resetting = self.prev_done
-        if resetting.any():
+        if self._num_prev_done:
             # Only the live rows draw transition noise, and the rows that restart draw
             # a start state, in the single env's order (see the module docstring).
             live = ~resetting
             next_states = self.states.copy()
             rewards = np.zeros(self.num_envs)
             terminated = np.zeros(self.num_envs, dtype=np.bool_)
-            if live.any():
+            if self._num_prev_done < self.num_envs:
                 next_states[live], rewards[live], terminated[live] = self.dynamics.transition(
                     self.states[live], actions[live], self.np_random
                 )
-            next_states[resetting] = self._starts(int(resetting.sum()), reseeded=False)
-            self.steps[resetting] = 0
-            self.steps[live] += 1
+            next_states[resetting] = self._starts(self._num_prev_done, reseeded=False)
         else:
             next_states, rewards, terminated = self.dynamics.transition(
                 self.states, actions, self.np_random
             )
-            self.steps += 1
-        truncated = self.steps >= self.max_episode_steps
-        truncated[resetting] = False
+        truncated, self._num_prev_done = advance_clocks(
+            self.steps, self.prev_done, terminated, self.max_episode_steps
+        )
         self.states = next_states
-        self.prev_done = terminated | truncated
         return self.dynamics.observe(next_states), rewards, terminated, truncated, {}
 
     def render(self) -> list[np.ndarray] | None:
@@ -275,3 +285,35 @@ class ClassicVectorEnv(VectorEnv):
             ]
         finally:
             canvas.close()
+
+
+@numba.njit(cache=True)
+def first_invalid_row(actions: np.ndarray, num_actions: int) -> int:
+    """The first row whose action is outside ``range(num_actions)``, or -1 if none is."""
+    for row in range(len(actions)):
+        if actions[row] < 0 or actions[row] >= num_actions:
+            return row
+    return -1
+
+
+@numba.njit(cache=True)
+def advance_clocks(
+    steps: np.ndarray, done: np.ndarray, terminated: np.ndarray, max_episode_steps: int
+) -> tuple[np.ndarray, int]:
+    """The episode clocks of one vector step, in place; returns ``(truncated, number done)``.
+
+    ``done`` holds on entry which rows ended at the previous step (they restart now:
+    clock 0, never truncated) and on return which rows end at this one.
+    """
+    truncated = np.empty(len(steps), dtype=np.bool_)
+    num_done = 0
+    for row in range(len(steps)):
+        if done[row]:
+            steps[row] = 0
+            truncated[row] = False
+        else:
+            steps[row] += 1
+            truncated[row] = steps[row] >= max_episode_steps
+        done[row] = terminated[row] or truncated[row]
+        num_done += done[row]
+    return truncated, num_done

@@ -1,10 +1,16 @@
 """Corridor World as the PolicyBoost authors ran it (``CorridorWorld-PB-v0``); the manual is
-:class:`CorridorWorldEnv`'s docstring."""
+:class:`CorridorWorldEnv`'s docstring.
+
+The transition is :func:`corridor_transition`, compiled by numba (a runtime dependency
+for this, see :mod:`pb_envs.classic`); its noise ε is drawn by numpy from the env's
+generator before the call, one standard normal per row in row order.
+"""
 
 from __future__ import annotations
 
 from typing import Any, ClassVar
 
+import numba
 import numpy as np
 from gymnasium import spaces
 
@@ -32,15 +38,11 @@ class CorridorWorldDynamics(BatchedDynamics):
     def transition(
         self, states: np.ndarray, actions: np.ndarray, rng: np.random.Generator
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        direction = 2.0 * actions - 1.0
-        noise = rng.standard_normal(len(actions))
-        position = states[:, 0] + STEP_SIZE * direction + NOISE_SCALE * noise
-        terminated = (position <= 0.0) | (position >= CORRIDOR_LENGTH)
-        rewards = np.where(terminated, 0.0, -1.0)
-        return position[:, None], rewards, terminated
+        return corridor_transition(states, actions, rng.standard_normal(len(actions)))
 
     def observe(self, states: np.ndarray) -> np.ndarray:
-        return np.clip(states, OBSERVATION_LOW, OBSERVATION_HIGH)
+        # minimum(maximum(...)) is np.clip without its Python-level overhead: the same values.
+        return np.minimum(np.maximum(states, OBSERVATION_LOW), OBSERVATION_HIGH)
 
     def draw(self, surface: Any, state: np.ndarray) -> None:
         from pb_envs.rendering import import_pygame
@@ -56,6 +58,24 @@ class CorridorWorldDynamics(BatchedDynamics):
             pygame.draw.rect(surface, (0, 160, 0), (exit_x - 4, top - 10, 8, bottom - top + 20))
         x = margin + float(np.clip(state[0], 0.0, CORRIDOR_LENGTH)) * scale
         pygame.draw.circle(surface, (30, 60, 200), (x, height // 2), 12)
+
+
+@numba.njit(cache=True)
+def corridor_transition(
+    states: np.ndarray, actions: np.ndarray, noise: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """One step of every row, given its standard normal draw ε: the transition, exit
+    test and reward of :class:`CorridorWorldEnv`'s docstring."""
+    next_states = np.empty_like(states)
+    rewards = np.empty(len(states))
+    terminated = np.empty(len(states), dtype=np.bool_)
+    for row in range(len(states)):
+        direction = 2.0 * actions[row] - 1.0
+        position = states[row, 0] + STEP_SIZE * direction + NOISE_SCALE * noise[row]
+        next_states[row, 0] = position
+        terminated[row] = position <= 0.0 or position >= CORRIDOR_LENGTH
+        rewards[row] = 0.0 if terminated[row] else -1.0
+    return next_states, rewards, terminated
 
 
 class CorridorWorldEnv(ClassicEnv):
@@ -105,7 +125,7 @@ class CorridorWorldEnv(ClassicEnv):
 
 
 class CorridorWorldVectorEnv(ClassicVectorEnv):
-    """``num_envs`` corridors stepped together in numpy; see :class:`CorridorWorldEnv`."""
+    """``num_envs`` corridors stepped together; see :class:`CorridorWorldEnv`."""
 
     metadata: ClassVar[dict[str, Any]] = {**ClassicVectorEnv.metadata, "render_fps": 15}
 

@@ -1,10 +1,17 @@
 """Mountain Car as the PolicyBoost authors ran it (``MountainCar-PB-v0``); the manual is
-:class:`MountainCarEnv`'s docstring."""
+:class:`MountainCarEnv`'s docstring.
+
+The transition is :func:`mountain_car_transition`, compiled by numba (a runtime
+dependency for this): written as numpy operations, its dozen operations cost about a
+microsecond each at the learners' batch sizes; one compiled loop over the rows does
+them all in one call, in the operation order of Gymnasium's ``MountainCarEnv``.
+"""
 
 from __future__ import annotations
 
 from typing import Any, ClassVar
 
+import numba
 import numpy as np
 from gymnasium import spaces
 
@@ -33,20 +40,7 @@ class MountainCarDynamics(BatchedDynamics):
     def transition(
         self, states: np.ndarray, actions: np.ndarray, rng: np.random.Generator
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        position, velocity = states[:, 0], states[:, 1]
-        # The operation order of Gymnasium's MountainCarEnv, so that the two agree bit for bit.
-        # minimum(maximum(...)) is np.clip without its Python-level overhead (a third of
-        # the step at small batches); the same values for every finite input.
-        velocity = velocity + (actions - 1) * FORCE + np.cos(3 * position) * (-GRAVITY)
-        velocity = np.minimum(np.maximum(velocity, -MAX_SPEED), MAX_SPEED)
-        next_states = np.empty_like(states)
-        position = np.minimum(np.maximum(position + velocity, MIN_POSITION), MAX_POSITION)
-        next_states[:, 0] = position
-        next_states[:, 1] = velocity
-        next_states[(position == MIN_POSITION) & (velocity < 0), 1] = 0.0
-        terminated = position >= GOAL_POSITION
-        rewards = terminated * 2.0 - 1.0
-        return next_states, rewards, terminated
+        return mountain_car_transition(states, actions)
 
     def draw(self, surface: Any, state: np.ndarray) -> None:
         from pb_envs.rendering import import_pygame
@@ -82,6 +76,32 @@ class MountainCarDynamics(BatchedDynamics):
 def _height(x: np.ndarray | float) -> np.ndarray | float:
     """The hill's profile, the one Gymnasium draws (for rendering only)."""
     return np.sin(3 * x) * 0.45 + 0.55
+
+
+@numba.njit(cache=True)
+def mountain_car_transition(
+    states: np.ndarray, actions: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """One step of every row: the transition of :class:`MountainCarEnv`'s docstring.
+
+    In the operation order of Gymnasium's ``MountainCarEnv.step``, so that the two
+    agree bit for bit.
+    """
+    next_states = np.empty_like(states)
+    rewards = np.empty(len(states))
+    terminated = np.empty(len(states), dtype=np.bool_)
+    for row in range(len(states)):
+        position, velocity = states[row, 0], states[row, 1]
+        velocity = velocity + (actions[row] - 1) * FORCE + np.cos(3 * position) * (-GRAVITY)
+        velocity = min(max(velocity, -MAX_SPEED), MAX_SPEED)
+        position = min(max(position + velocity, MIN_POSITION), MAX_POSITION)
+        if position == MIN_POSITION and velocity < 0:
+            velocity = 0.0
+        next_states[row, 0] = position
+        next_states[row, 1] = velocity
+        terminated[row] = position >= GOAL_POSITION
+        rewards[row] = terminated[row] * 2.0 - 1.0
+    return next_states, rewards, terminated
 
 
 class MountainCarEnv(ClassicEnv):
@@ -135,7 +155,7 @@ class MountainCarEnv(ClassicEnv):
 
 
 class MountainCarVectorEnv(ClassicVectorEnv):
-    """``num_envs`` Mountain Cars stepped together in numpy; see :class:`MountainCarEnv`."""
+    """``num_envs`` Mountain Cars stepped together; see :class:`MountainCarEnv`."""
 
     metadata: ClassVar[dict[str, Any]] = {**ClassicVectorEnv.metadata, "render_fps": 30}
 
