@@ -5,7 +5,9 @@ For Mountain Car and Acrobot: Gymnasium's ``MountainCar-v0`` and ``Acrobot-v1`` 
 unwrapped, and our native vector env at batch 1, 50 and 1000. Corridor World has no
 Gymnasium peer and is measured alone. Actions are drawn before the clock starts. The
 ratio is ours per-env steps/s over Gymnasium's single-env steps/s. Each figure is the
-best of ``--repeats`` timings.
+best of ``--repeats`` timings. Each variant first runs a few untimed steps: our
+transitions are numba kernels, compiled (or loaded from numba's cache) at their first
+call, and that one-off cost is not a stepping rate.
 
     python benchmarks/env_throughput.py [--seconds 1.0] [--repeats 3]
 """
@@ -86,6 +88,7 @@ def main() -> None:
         ]
         peer_rate = None
         for name, make, measure, batch in rows:
+            measure(make(), 10)
             # A short probe sizes the timed run to about --seconds.
             probe = measure(make(), max(10, 2000 // batch))
             steps = max(10, int(args.seconds * probe / batch))
