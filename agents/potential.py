@@ -100,13 +100,19 @@ class TreePotential:
         labels: np.ndarray,
         step_size: float,
         seed: int,
-    ) -> lgb.Booster:
+    ) -> lgb.Booster | None:
         """Fit h_t to the labels (Algorithm 1 line 6) and add η_t·h_t to Ψ (line 7).
 
-        Returns the one-tree booster of η_t·h_t alone.
+        Returns the one-tree booster of η_t·h_t alone. When every label is zero (no
+        trajectory's reward differs from the baseline, as before any trajectory has
+        reached the goal) the least-squares fit is h_t ≡ 0: it changes neither Ψ nor
+        the policy, so no tree is fitted or stored, and None is returned. Skipping it
+        keeps those iterations' sampling free of tree evaluations.
         """
         inputs = self.features(states, actions)
         labels = np.asarray(labels, dtype=np.float64)
+        if not labels.any():
+            return None
         action_column = inputs.shape[1] - 1
         dataset = lgb.Dataset(
             inputs, labels, categorical_feature=[action_column], params={"verbosity": -1}

@@ -129,6 +129,14 @@ def test_merged_potential_equals_the_sum_of_its_trees():
     assert np.ptp(expected) > 0.5
 
 
+def test_all_zero_labels_store_no_tree():
+    potential = TreePotential(2)
+    states, actions = np.zeros((10, 1)), np.zeros(10, dtype=np.int64)
+    assert potential.fit_tree(states, actions, np.zeros(10), step_size=1.0, seed=0) is None
+    assert potential.n_trees == 0
+    assert np.array_equal(potential.values(np.ones((3, 1))), np.ones((3, 2)))
+
+
 def test_tree_depth_binds_not_the_leaf_cap():
     rng = np.random.default_rng(2)
     states = rng.uniform(0, 1, size=(4000, 1))
