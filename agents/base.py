@@ -17,9 +17,11 @@
 
 from __future__ import annotations
 
+import inspect
 import json
 import os
 import tempfile
+import time
 from abc import ABC, abstractmethod
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
@@ -27,6 +29,8 @@ from pathlib import Path
 from typing import Any, ClassVar
 
 import numpy as np
+
+from agents.sampling import Trajectory, make_vector_env, sample_trajectories
 
 FORMAT_VERSION = 1
 
@@ -56,6 +60,34 @@ class IterationRecord:
 
     def as_dict(self) -> dict[str, Any]:
         return asdict(self)
+
+
+def iteration_record(
+    iteration: int,
+    trajectories: list[Trajectory],
+    env_steps: int,
+    wall_time: float,
+    time_sampling: float = 0.0,
+    time_labels: float = 0.0,
+    time_fit: float = 0.0,
+) -> IterationRecord:
+    """The record of one iteration; ``env_steps`` already counts these trajectories."""
+    lengths = np.array([t.length for t in trajectories])
+    returns = np.array([t.total_return for t in trajectories])
+    return IterationRecord(
+        iteration=iteration,
+        env_steps=env_steps,
+        mean_steps=float(lengths.mean()),
+        std_steps=float(lengths.std()),
+        mean_return=float(returns.mean()),
+        std_return=float(returns.std()),
+        mean_trajectory_reward=float(np.mean([t.trajectory_reward for t in trajectories])),
+        goal_rate=float(np.mean([t.reached_goal for t in trajectories])),
+        wall_time=wall_time,
+        time_sampling=time_sampling,
+        time_labels=time_labels,
+        time_fit=time_fit,
+    )
 
 
 Callback = Callable[[IterationRecord, "Learner"], None]
@@ -128,10 +160,42 @@ class Learner(ABC):
     """The common interface (see the module docstring)."""
 
     name: ClassVar[str]
+    data_arguments: ClassVar[tuple[str, ...]] = ()
+    """Constructor arguments that are data, not hyperparameters: left out of get_params."""
 
-    @abstractmethod
     def get_params(self) -> dict[str, Any]:
-        """The constructor's arguments, as given (JSON-serialisable)."""
+        """The constructor's hyperparameters, read back from the attributes of their names."""
+        names = inspect.signature(type(self).__init__).parameters
+        return {
+            name: getattr(self, name)
+            for name in names
+            if name != "self" and name not in self.data_arguments
+        }
+
+    @staticmethod
+    def _trained(model: Any) -> Any:
+        """The learned model, or the one-line error of a learner that has none yet."""
+        if model is None:
+            raise RuntimeError("the learner has no policy yet: call learn() or load() first")
+        return model
+
+    def _begin_run(
+        self, env: Any, iterations: Any, seed: Any, num_envs: int, streams: int
+    ) -> tuple[Any, int, int, list[np.random.Generator]]:
+        """What every ``learn`` starts with: checked arguments, the env, the run's seeds.
+
+        Returns ``(vector env, iterations, the env's first reset seed, generators)``:
+        the run's seed splits (``numpy.random.SeedSequence``, ``protocol.md``) into the
+        env's stream, the action-sampling stream (also the default of :meth:`act`) and
+        ``streams`` more for the learner's own draws.
+        """
+        seed = check_seed(seed)
+        iterations = check_positive_int("iterations", iterations)
+        env = make_vector_env(env, num_envs)
+        env_seed, action_seeds, *own_seeds = np.random.SeedSequence(seed).spawn(2 + streams)
+        self._default_rng = np.random.default_rng(action_seeds)
+        generators = [self._default_rng] + [np.random.default_rng(s) for s in own_seeds]
+        return env, iterations, int(env_seed.generate_state(1)[0]), generators
 
     @abstractmethod
     def learn(
@@ -199,3 +263,57 @@ class Learner(ABC):
         learner = cls(**document["params"])
         learner._restore(document["state"])
         return learner
+
+
+class BatchLearner(Learner):
+    """A learner whose iteration samples m trajectories, then updates once (``protocol.md``).
+
+    Subclasses give ``n_trajectories``, the number ``random_streams`` of generators
+    they draw from besides action sampling, and three methods: ``_start(env, rngs)``
+    (before the first iteration), ``_sampling_policy(states)`` (for
+    :func:`agents.sampling.sample_trajectories`) and ``_update(sampled)``, which
+    returns the seconds it spent on labels and on fitting.
+    """
+
+    n_trajectories: int
+    random_streams: ClassVar[int] = 0
+
+    @abstractmethod
+    def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:
+        """Set up the model for ``env``."""
+
+    @abstractmethod
+    def _sampling_policy(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(behaviour probabilities, preferences) of live states, each ``(n, n_actions)``."""
+
+    @abstractmethod
+    def _update(self, sampled: list[Any]) -> tuple[float, float]:
+        """Learn from this iteration's trajectories; return (label seconds, fit seconds)."""
+
+    def learn(
+        self, env: Any, iterations: int, seed: int, callback: Callback | None = None
+    ) -> list[IterationRecord]:
+        env, iterations, reset_seed, rngs = self._begin_run(
+            env, iterations, seed, self.n_trajectories, self.random_streams
+        )
+        self._start(env, rngs[1:])
+        history: list[IterationRecord] = []
+        env_steps = 0
+        started = time.perf_counter()
+        for iteration in range(1, iterations + 1):
+            clock = time.perf_counter()
+            sampled = sample_trajectories(
+                env, self._sampling_policy, self.n_trajectories, rngs[0],
+                seed=reset_seed if iteration == 1 else None,
+            )
+            time_sampling = time.perf_counter() - clock
+            time_labels, time_fit = self._update(sampled)
+            env_steps += sum(t.length for t in sampled)
+            record = iteration_record(
+                iteration, sampled, env_steps, time.perf_counter() - started,
+                time_sampling=time_sampling, time_labels=time_labels, time_fit=time_fit,
+            )
+            history.append(record)
+            if callback is not None:
+                callback(record, self)
+        return history

@@ -72,3 +72,18 @@ class LinearQ:
             )
         q.weights = weights
         return q
+
+
+class EpsilonGreedyQPolicy:
+    """The policy half of a learner holding a :class:`LinearQ` as ``q`` and ``epsilon``."""
+
+    q: LinearQ | None
+    epsilon: float
+
+    def action_probabilities(self, observations: np.ndarray) -> np.ndarray:
+        values = self._trained(self.q).values(np.asarray(observations, dtype=np.float64))
+        return epsilon_greedy(values, self.epsilon)
+
+    def greedy_actions(self, observations: np.ndarray) -> np.ndarray:
+        q = self._trained(self.q)
+        return q.values(np.asarray(observations, dtype=np.float64)).argmax(axis=1)

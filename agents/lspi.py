@@ -52,17 +52,9 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from agents.base import (
-    Callback,
-    IterationRecord,
-    Learner,
-    check_number,
-    check_positive_int,
-    check_seed,
-)
-from agents.linear_q import LinearQ, epsilon_greedy
-from agents.records import iteration_record
-from agents.sampling import Trajectory, make_vector_env, sample_trajectories
+from agents.base import BatchLearner, check_number, check_positive_int
+from agents.linear_q import EpsilonGreedyQPolicy, LinearQ, epsilon_greedy
+from agents.sampling import Trajectory
 
 
 def lstdq_fixed_terms(
@@ -158,7 +150,7 @@ def transitions(trajectories: list[Trajectory]) -> dict[str, np.ndarray]:
     return {key: np.concatenate(value) for key, value in parts.items() if value}
 
 
-class LSPI(Learner):
+class LSPI(EpsilonGreedyQPolicy, BatchLearner):
     """LSPI with LSTDQ on an order-n Fourier basis (see the module docstring).
 
     Hyperparameters, with the paper's defaults (section 4.2) where it gives them:
@@ -198,33 +190,9 @@ class LSPI(Learner):
         )
         self.q: LinearQ | None = None
         self.policy_iterations: list[int] = []
-        self._default_rng: np.random.Generator | None = None
-
-    def get_params(self) -> dict[str, Any]:
-        return {
-            "order": self.order,
-            "discount": self.discount,
-            "epsilon": self.epsilon,
-            "n_trajectories": self.n_trajectories,
-            "max_samples": self.max_samples,
-            "ridge": self.ridge,
-            "tolerance": self.tolerance,
-            "max_policy_iterations": self.max_policy_iterations,
-        }
+        self._samples: _SampleSet | None = None
 
     # ----- the policy --------------------------------------------------------------
-
-    def _require_q(self) -> LinearQ:
-        if self.q is None:
-            raise RuntimeError("the learner has no policy yet: call learn() or load() first")
-        return self.q
-
-    def action_probabilities(self, observations: np.ndarray) -> np.ndarray:
-        values = self._require_q().values(np.asarray(observations, dtype=np.float64))
-        return epsilon_greedy(values, self.epsilon)
-
-    def greedy_actions(self, observations: np.ndarray) -> np.ndarray:
-        return self._require_q().values(np.asarray(observations, dtype=np.float64)).argmax(axis=1)
 
     def _sampling_policy(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         values = self.q.values(states)
@@ -232,56 +200,29 @@ class LSPI(Learner):
 
     # ----- learning ----------------------------------------------------------------
 
-    def learn(
-        self, env: Any, iterations: int, seed: int, callback: Callback | None = None
-    ) -> list[IterationRecord]:
-        seed = check_seed(seed)
-        iterations = check_positive_int("iterations", iterations)
-        env = make_vector_env(env, self.n_trajectories)
+    def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:
         self.q = LinearQ.for_spaces(
             env.single_observation_space, env.single_action_space, self.order
         )
         self.policy_iterations = []
-        env_seed, action_seeds = np.random.SeedSequence(seed).spawn(2)
-        rng = np.random.default_rng(action_seeds)
-        self._default_rng = rng
-        samples = _SampleSet(self.max_samples)
+        self._samples = _SampleSet(self.max_samples)
 
-        history: list[IterationRecord] = []
-        env_steps = 0
-        started = time.perf_counter()
-        for iteration in range(1, iterations + 1):
-            clock = time.perf_counter()
-            sampled = sample_trajectories(
-                env, self._sampling_policy, self.n_trajectories, rng,
-                seed=int(env_seed.generate_state(1)[0]) if iteration == 1 else None,
-            )
-            time_sampling = time.perf_counter() - clock
-
-            clock = time.perf_counter()
-            fresh = transitions(sampled)
-            if fresh:
-                basis = self.q.basis
-                samples.add({
-                    "features": basis.features(fresh["states"]),
-                    "actions": fresh["actions"],
-                    "rewards": fresh["rewards"],
-                    "next_features": basis.features(fresh["next_states"]),
-                    "terminal": fresh["terminal"],
-                })
-            if len(samples):
-                self.policy_iterations.append(self._policy_iteration(samples.columns))
-            time_fit = time.perf_counter() - clock
-
-            env_steps += sum(t.length for t in sampled)
-            record = iteration_record(
-                iteration, sampled, env_steps, time.perf_counter() - started,
-                time_sampling=time_sampling, time_fit=time_fit,
-            )
-            history.append(record)
-            if callback is not None:
-                callback(record, self)
-        return history
+    def _update(self, sampled: list[Trajectory]) -> tuple[float, float]:
+        """Add the iteration's transitions to the sample set, then run policy iteration."""
+        clock = time.perf_counter()
+        fresh = transitions(sampled)
+        if fresh:
+            basis = self.q.basis
+            self._samples.add({
+                "features": basis.features(fresh["states"]),
+                "actions": fresh["actions"],
+                "rewards": fresh["rewards"],
+                "next_features": basis.features(fresh["next_states"]),
+                "terminal": fresh["terminal"],
+            })
+        if len(self._samples):
+            self.policy_iterations.append(self._policy_iteration(self._samples.columns))
+        return 0.0, time.perf_counter() - clock
 
     def _policy_iteration(self, columns: dict[str, np.ndarray]) -> int:
         """Step 3 of the module docstring; returns the number of LSTDQ solves."""
@@ -309,7 +250,7 @@ class LSPI(Learner):
     # ----- persistence -------------------------------------------------------------
 
     def _state(self) -> dict[str, Any]:
-        return {"q": self._require_q().state(), "policy_iterations": self.policy_iterations}
+        return {"q": self._trained(self.q).state(), "policy_iterations": self.policy_iterations}
 
     def _restore(self, state: dict[str, Any]) -> None:
         self.q = LinearQ.from_state(state["q"])

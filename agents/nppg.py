@@ -28,15 +28,15 @@ sampler stores β(a_t|s_t) of every action taken (``Trajectory.behaviour_probs``
 labels use π as NPPG does (no importance correction).
 
 ## Policy families, and the continuous version
-The policy enters the learner only through a family object with two methods:
-``probabilities(preferences)`` (the policy, from Ψ's values) and
-``gradient(preferences, actions)`` (∂π(a_t|s_t)/∂Ψ at the taken actions).
-:class:`GibbsFamily` is the discrete case (Eq. 3). The Gaussian policy for continuous
-actions (the helicopter) plugs in as a family whose potential is Ψ(s), one output per
-action dimension (a :class:`~agents.potential.TreePotential` with ``n_actions = 1`` per
-dimension, the paper's independent inputs), with ∂π/∂Ψ = 2π(a|s)(a - Ψ(s))/σ²
-(Eq. 4) and sampling a ~ N(Ψ(s), σ²); the labels and the boosting loop stay as here.
-It is written with the helicopter env, which does not exist yet.
+The labels see the policy only through a family object's
+``gradient(preferences, actions)``, ∂π(a_t|s_t)/∂Ψ at the taken actions;
+:class:`GibbsFamily` is the discrete case (Eq. 3), and the rest of the policy (sampling,
+probabilities, persistence) is :class:`agents.gibbs.GibbsTreeLearner`'s. The Gaussian
+policy for continuous actions (the helicopter) plugs in as a family with
+∂π/∂Ψ = 2π(a|s)(a - Ψ(s))/σ² (Eq. 4) next to a Gaussian counterpart of that base class,
+whose potential is Ψ(s), one output per action dimension (the paper's independent
+inputs) and which samples a ~ N(Ψ(s), σ²); the labels and the boosting loop stay as
+here. It is written with the helicopter env, which does not exist yet.
 """
 
 from __future__ import annotations
@@ -46,29 +46,15 @@ import time
 from typing import Any, ClassVar
 
 import numpy as np
-from gymnasium import spaces
 
-from agents.base import (
-    Callback,
-    IterationRecord,
-    Learner,
-    check_number,
-    check_positive_int,
-    check_seed,
-)
-from agents.policyboost import behaviour_probabilities, softmax
+from agents.base import check_number, check_positive_int
+from agents.gibbs import GibbsTreeLearner, softmax
 from agents.potential import TreePotential
-from agents.records import iteration_record
-from agents.sampling import Trajectory, make_vector_env, sample_trajectories
-
-INITIAL_POTENTIAL = 0.0  # Ψ = Σ_t h_t, nothing before the first tree (section 2.3)
+from agents.sampling import Trajectory
 
 
 class GibbsFamily:
     """π(a|s) = exp Ψ(s, a) / Σ_b exp Ψ(s, b), over discrete actions."""
-
-    def probabilities(self, preferences: np.ndarray) -> np.ndarray:
-        return softmax(preferences)
 
     def gradient(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
         """∂π(a_t|s_t)/∂Ψ(s_t, a_t) = π(1 - π), Eq. 3."""
@@ -103,7 +89,7 @@ def nppg_examples(
     return np.concatenate(states), np.concatenate(actions), np.concatenate(labels)
 
 
-class NPPG(Learner):
+class NPPG(GibbsTreeLearner):
     """NPPG on LightGBM regression trees, discrete actions (see the module docstring).
 
     Hyperparameters. The paper tuned NPPG per domain (section 4.2; the named
@@ -120,6 +106,8 @@ class NPPG(Learner):
     """
 
     name: ClassVar[str] = "nppg"
+    initial_potential: ClassVar[float] = 0.0  # Ψ = Σ_t h_t, nothing before the first tree
+    random_streams: ClassVar[int] = 1  # tree building
 
     def __init__(
         self,
@@ -144,107 +132,24 @@ class NPPG(Learner):
         self.num_threads = check_positive_int("num_threads", num_threads)
         self.family = GibbsFamily()
         self.potential: TreePotential | None = None
-        self._default_rng: np.random.Generator | None = None
-
-    def get_params(self) -> dict[str, Any]:
-        return {
-            "step_size": self.step_size,
-            "epsilon": self.epsilon,
-            "stationary_rate": self.stationary_rate,
-            "n_trajectories": self.n_trajectories,
-            "tree_depth": self.tree_depth,
-            "min_leaf_fraction": self.min_leaf_fraction,
-            "num_threads": self.num_threads,
-        }
-
-    # ----- the policy --------------------------------------------------------------
-
-    def _require_potential(self) -> TreePotential:
-        if self.potential is None:
-            raise RuntimeError("the learner has no policy yet: call learn() or load() first")
-        return self.potential
-
-    def _new_potential(self, n_actions: int) -> TreePotential:
-        return TreePotential(
-            n_actions,
-            initial_value=INITIAL_POTENTIAL,
-            max_depth=self.tree_depth,
-            min_leaf_fraction=self.min_leaf_fraction,
-            num_threads=self.num_threads,
-        )
-
-    def action_probabilities(self, observations: np.ndarray) -> np.ndarray:
-        preferences = self._require_potential().values(np.asarray(observations, dtype=np.float64))
-        return behaviour_probabilities(self.family.probabilities(preferences), self.epsilon)
-
-    def greedy_actions(self, observations: np.ndarray) -> np.ndarray:
-        preferences = self._require_potential().values(np.asarray(observations, dtype=np.float64))
-        return preferences.argmax(axis=1)
-
-    def _sampling_policy(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        preferences = self.potential.values(states)
-        probabilities = self.family.probabilities(preferences)
-        return behaviour_probabilities(probabilities, self.epsilon), preferences
 
     # ----- learning ----------------------------------------------------------------
 
-    def learn(
-        self, env: Any, iterations: int, seed: int, callback: Callback | None = None
-    ) -> list[IterationRecord]:
-        seed = check_seed(seed)
-        iterations = check_positive_int("iterations", iterations)
-        env = make_vector_env(env, self.n_trajectories)
-        if not isinstance(env.single_action_space, spaces.Discrete):
-            raise ValueError(
-                f"invalid env action space {env.single_action_space}: this NPPG's Gibbs "
-                "policy needs a Discrete action space"
-            )
-        self.potential = self._new_potential(int(env.single_action_space.n))
-        env_seed, action_seeds, tree_seeds = np.random.SeedSequence(seed).spawn(3)
-        action_rng = np.random.default_rng(action_seeds)
-        tree_rng = np.random.default_rng(tree_seeds)
-        self._default_rng = action_rng
+    def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:
+        (self._tree_rng,) = rngs
+        super()._start(env, rngs)
 
-        history: list[IterationRecord] = []
-        env_steps = 0
-        started = time.perf_counter()
-        for iteration in range(1, iterations + 1):
-            clock = time.perf_counter()
-            sampled = sample_trajectories(
-                env, self._sampling_policy, self.n_trajectories, action_rng,
-                seed=int(env_seed.generate_state(1)[0]) if iteration == 1 else None,
-            )
-            time_sampling = time.perf_counter() - clock
+    def _update(self, sampled: list[Trajectory]) -> tuple[float, float]:
+        """Fit the t-th tree to this iteration's gradient examples, with step η/√t."""
+        clock = time.perf_counter()
+        states, actions, labels = nppg_examples(sampled, self.stationary_rate, self.family)
+        time_labels = time.perf_counter() - clock
 
-            clock = time.perf_counter()
-            states, actions, labels = nppg_examples(sampled, self.stationary_rate, self.family)
-            time_labels = time.perf_counter() - clock
-
-            clock = time.perf_counter()
-            tree_index = self.potential.n_trees + 1
-            self.potential.fit_tree(
-                states, actions, labels,
-                step_size=self.step_size / math.sqrt(tree_index),
-                seed=int(tree_rng.integers(0, 2**31 - 1)),
-            )
-            time_fit = time.perf_counter() - clock
-
-            env_steps += sum(t.length for t in sampled)
-            record = iteration_record(
-                iteration, sampled, env_steps, time.perf_counter() - started,
-                time_sampling=time_sampling, time_labels=time_labels, time_fit=time_fit,
-            )
-            history.append(record)
-            if callback is not None:
-                callback(record, self)
-        return history
-
-    # ----- persistence -------------------------------------------------------------
-
-    def _state(self) -> dict[str, Any]:
-        potential = self._require_potential()
-        return {"n_actions": potential.n_actions, "model": potential.model_string()}
-
-    def _restore(self, state: dict[str, Any]) -> None:
-        self.potential = self._new_potential(int(state["n_actions"]))
-        self.potential.load_model_string(state["model"])
+        clock = time.perf_counter()
+        tree_index = self.potential.n_trees + 1
+        self.potential.fit_tree(
+            states, actions, labels,
+            step_size=self.step_size / math.sqrt(tree_index),
+            seed=int(self._tree_rng.integers(0, 2**31 - 1)),
+        )
+        return time_labels, time.perf_counter() - clock

@@ -72,42 +72,16 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
-from gymnasium import spaces
 
-from agents.base import (
-    Callback,
-    IterationRecord,
-    Learner,
-    check_choice,
-    check_number,
-    check_positive_int,
-    check_seed,
-)
+from agents.base import check_choice, check_number, check_positive_int
+from agents.gibbs import GibbsTreeLearner, behaviour_probabilities_of, softmax
 from agents.pools import BestPool, ReservoirPool
 from agents.potential import TreePotential
-from agents.sampling import Trajectory, make_vector_env, sample_trajectories
+from agents.sampling import Trajectory
 
 OBJECTIVES = ("centralised", "ranking")
 BASELINES = ("importance", "mean")
 LABEL_SCALINGS = ("max_abs", "none")
-INITIAL_POTENTIAL = 1.0  # Algorithm 1 line 2: Ψ0(s, a) = 1
-
-
-def softmax(preferences: np.ndarray) -> np.ndarray:
-    shifted = np.exp(preferences - preferences.max(axis=1, keepdims=True))
-    return shifted / shifted.sum(axis=1, keepdims=True)
-
-
-def behaviour_probabilities(policy: np.ndarray, epsilon: float) -> np.ndarray:
-    """β = (1 - ε)·π + ε/|A|: the Gibbs policy with ε-greedy exploration."""
-    return (1.0 - epsilon) * policy + epsilon / policy.shape[1]
-
-
-def behaviour_probabilities_of(
-    policy_probs: np.ndarray, epsilon: float, n_actions: int
-) -> np.ndarray:
-    """β(a_t|s_t) from π(a_t|s_t): the probability of the taken action, exploration included."""
-    return (1.0 - epsilon) * policy_probs + epsilon / n_actions
 
 
 def centralised_labels(
@@ -169,7 +143,7 @@ class _Sample:
     n_trees: int
 
 
-class PolicyBoost(Learner):
+class PolicyBoost(GibbsTreeLearner):
     """PolicyBoost, Algorithm 1, on LightGBM regression trees (see the module docstring).
 
     Hyperparameters, with the paper's defaults (section 4.2: "η = 1, ε = 0, tree
@@ -191,9 +165,15 @@ class PolicyBoost(Learner):
       examples (see :mod:`agents.potential`; the paper does not state one);
     - ``num_threads``: LightGBM threads (1 is fastest for these data sizes on 2 cores);
     - ``demonstrations``: trajectories put into Pool_best at line 1 (section 3.5).
+
+    Algorithm 1 line by line: lines 1-2 are :meth:`_start`, line 4 is the sampling of
+    :meth:`agents.base.BatchLearner.learn`, lines 5-8 are :meth:`_update`.
     """
 
     name: ClassVar[str] = "policyboost"
+    data_arguments: ClassVar[tuple[str, ...]] = ("demonstrations",)
+    initial_potential: ClassVar[float] = 1.0  # Algorithm 1 line 2: Ψ0(s, a) = 1
+    random_streams: ClassVar[int] = 2  # tree building, the reservoir
 
     def __init__(
         self,
@@ -227,132 +207,46 @@ class PolicyBoost(Learner):
         if not all(isinstance(d, Trajectory) for d in self.demonstrations):
             raise TypeError("invalid demonstrations: expected a list of agents.sampling.Trajectory")
         self.potential: TreePotential | None = None
-        self._default_rng: np.random.Generator | None = None
-
-    def get_params(self) -> dict[str, Any]:
-        return {
-            "step_size": self.step_size,
-            "epsilon": self.epsilon,
-            "tree_depth": self.tree_depth,
-            "pool_best": self.pool_best,
-            "pool_uniform": self.pool_uniform,
-            "n_trajectories": self.n_trajectories,
-            "objective": self.objective,
-            "baseline": self.baseline,
-            "label_scaling": self.label_scaling,
-            "min_leaf_fraction": self.min_leaf_fraction,
-            "num_threads": self.num_threads,
-        }
-
-    # ----- the policy --------------------------------------------------------------
-
-    def _require_potential(self) -> TreePotential:
-        if self.potential is None:
-            raise RuntimeError("the learner has no policy yet: call learn() or load() first")
-        return self.potential
-
-    def _new_potential(self, n_actions: int) -> TreePotential:
-        return TreePotential(
-            n_actions,
-            initial_value=INITIAL_POTENTIAL,
-            max_depth=self.tree_depth,
-            min_leaf_fraction=self.min_leaf_fraction,
-            num_threads=self.num_threads,
-        )
-
-    def action_probabilities(self, observations: np.ndarray) -> np.ndarray:
-        preferences = self._require_potential().values(np.asarray(observations, dtype=np.float64))
-        return behaviour_probabilities(softmax(preferences), self.epsilon)
-
-    def greedy_actions(self, observations: np.ndarray) -> np.ndarray:
-        preferences = self._require_potential().values(np.asarray(observations, dtype=np.float64))
-        return preferences.argmax(axis=1)
-
-    def _sampling_policy(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        preferences = self.potential.values(states)
-        return behaviour_probabilities(softmax(preferences), self.epsilon), preferences
+        self._best: BestPool | None = None
+        self._uniform: ReservoirPool | None = None
 
     # ----- Algorithm 1 -------------------------------------------------------------
 
-    def learn(
-        self, env: Any, iterations: int, seed: int, callback: Callback | None = None
-    ) -> list[IterationRecord]:
-        seed = check_seed(seed)
-        iterations = check_positive_int("iterations", iterations)
-        env = make_vector_env(env, self.n_trajectories)
-        if not isinstance(env.single_action_space, spaces.Discrete):
-            raise ValueError(
-                f"invalid env action space {env.single_action_space}: PolicyBoost's Gibbs "
-                "policy needs a Discrete action space"
-            )
-        n_actions = int(env.single_action_space.n)
-        env_seed, action_seeds, tree_seeds, pool_seeds = np.random.SeedSequence(seed).spawn(4)
-        action_rng = np.random.default_rng(action_seeds)
-        tree_rng = np.random.default_rng(tree_seeds)
-        self._default_rng = action_rng
-
+    def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:
+        tree_rng, pool_rng = rngs
+        self._tree_rng = tree_rng
         # Line 1: empty pools (the demonstrations go into Pool_best, section 3.5).
-        best = BestPool(self.pool_best, score=lambda s: s.trajectory.trajectory_reward)
-        uniform = ReservoirPool(self.pool_uniform, np.random.default_rng(pool_seeds))
-        best.update(_Sample(d, None, 0) for d in self.demonstrations)
+        self._best = BestPool(self.pool_best, score=lambda s: s.trajectory.trajectory_reward)
+        self._uniform = ReservoirPool(self.pool_uniform, pool_rng)
+        self._best.update(_Sample(d, None, 0) for d in self.demonstrations)
         # Line 2: Ψ0(s, a) = 1.
-        self.potential = self._new_potential(n_actions)
+        super()._start(env, rngs)
 
-        history: list[IterationRecord] = []
-        env_steps = 0
-        started = time.perf_counter()
-        for iteration in range(1, iterations + 1):
-            # Line 4: S_t, m trajectories sampled with π_{t-1} (ε-greedy).
-            clock = time.perf_counter()
-            sampled = sample_trajectories(
-                env, self._sampling_policy, self.n_trajectories, action_rng,
-                seed=int(env_seed.generate_state(1)[0]) if iteration == 1 else None,
-            )
-            fresh = [_Sample(t, t.preferences, self.potential.n_trees) for t in sampled]
-            time_sampling = time.perf_counter() - clock
+    def _update(self, sampled: list[Trajectory]) -> tuple[float, float]:
+        """Lines 5-8 for S_t, the m trajectories that line 4 sampled with π_{t-1}."""
+        fresh = [_Sample(t, t.preferences, self.potential.n_trees) for t in sampled]
 
-            # Line 5: gradient examples on S_t ∪ Pool_best ∪ Pool_uniform.
-            clock = time.perf_counter()
-            training = fresh + best.items + uniform.items
-            labels = self._labels(training, n_actions)
-            time_labels = time.perf_counter() - clock
+        # Line 5: gradient examples on S_t ∪ Pool_best ∪ Pool_uniform.
+        clock = time.perf_counter()
+        training = fresh + self._best.items + self._uniform.items
+        labels = self._labels(training, self.potential.n_actions)
+        time_labels = time.perf_counter() - clock
 
-            # Lines 6-7: fit h_t to the examples, Ψ_t = Ψ_{t-1} + η·h_t.
-            clock = time.perf_counter()
-            self.potential.fit_tree(
-                np.concatenate([s.trajectory.states for s in training]),
-                np.concatenate([s.trajectory.actions for s in training]),
-                labels,
-                step_size=self.step_size,
-                seed=int(tree_rng.integers(0, 2**31 - 1)),
-            )
-            time_fit = time.perf_counter() - clock
+        # Lines 6-7: fit h_t to the examples, Ψ_t = Ψ_{t-1} + η·h_t.
+        clock = time.perf_counter()
+        self.potential.fit_tree(
+            np.concatenate([s.trajectory.states for s in training]),
+            np.concatenate([s.trajectory.actions for s in training]),
+            labels,
+            step_size=self.step_size,
+            seed=int(self._tree_rng.integers(0, 2**31 - 1)),
+        )
+        time_fit = time.perf_counter() - clock
 
-            # Line 8: update the pools with S_t.
-            best.update(fresh)
-            uniform.update(fresh)
-
-            lengths = np.array([t.length for t in sampled])
-            returns = np.array([t.total_return for t in sampled])
-            env_steps += int(lengths.sum())
-            record = IterationRecord(
-                iteration=iteration,
-                env_steps=env_steps,
-                mean_steps=float(lengths.mean()),
-                std_steps=float(lengths.std()),
-                mean_return=float(returns.mean()),
-                std_return=float(returns.std()),
-                mean_trajectory_reward=float(np.mean([t.trajectory_reward for t in sampled])),
-                goal_rate=float(np.mean([t.reached_goal for t in sampled])),
-                wall_time=time.perf_counter() - started,
-                time_sampling=time_sampling,
-                time_labels=time_labels,
-                time_fit=time_fit,
-            )
-            history.append(record)
-            if callback is not None:
-                callback(record, self)
-        return history
+        # Line 8: update the pools with S_t.
+        self._best.update(fresh)
+        self._uniform.update(fresh)
+        return time_labels, time_fit
 
     def _current_preferences(self, sample: _Sample) -> np.ndarray:
         """Ψ_{t-1} on the sample's states, brought up to date from its cached value."""
@@ -395,13 +289,3 @@ class PolicyBoost(Learner):
         if scale and largest > 0:
             flat = flat / largest
         return flat
-
-    # ----- persistence -------------------------------------------------------------
-
-    def _state(self) -> dict[str, Any]:
-        potential = self._require_potential()
-        return {"n_actions": potential.n_actions, "model": potential.model_string()}
-
-    def _restore(self, state: dict[str, Any]) -> None:
-        self.potential = self._new_potential(int(state["n_actions"]))
-        self.potential.load_model_string(state["model"])

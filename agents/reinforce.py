@@ -35,17 +35,9 @@ from typing import Any, ClassVar
 import numpy as np
 from gymnasium import spaces
 
-from agents.base import (
-    Callback,
-    IterationRecord,
-    Learner,
-    check_number,
-    check_positive_int,
-    check_seed,
-)
-from agents.policyboost import behaviour_probabilities, softmax
-from agents.records import iteration_record
-from agents.sampling import Trajectory, make_vector_env, sample_trajectories
+from agents.base import BatchLearner, check_number, check_positive_int
+from agents.gibbs import behaviour_probabilities, softmax
+from agents.sampling import Trajectory
 
 
 class Grid:
@@ -95,7 +87,7 @@ def reinforce_update(
     preferences += (step_size / m) * gradient
 
 
-class TabularReinforce(Learner):
+class TabularReinforce(BatchLearner):
     """REINFORCE on a tabular softmax policy (see the module docstring).
 
     Hyperparameters, with the paper's defaults (section 4.2):
@@ -121,22 +113,11 @@ class TabularReinforce(Learner):
         self.bins = check_positive_int("bins", bins)
         self.grid: Grid | None = None
         self.preferences: np.ndarray | None = None
-        self._default_rng: np.random.Generator | None = None
-
-    def get_params(self) -> dict[str, Any]:
-        return {
-            "step_size": self.step_size,
-            "epsilon": self.epsilon,
-            "n_trajectories": self.n_trajectories,
-            "bins": self.bins,
-        }
 
     # ----- the policy --------------------------------------------------------------
 
     def _table(self, observations: np.ndarray) -> np.ndarray:
-        if self.grid is None:
-            raise RuntimeError("the learner has no policy yet: call learn() or load() first")
-        return self.preferences[self.grid.cells(observations)]
+        return self.preferences[self._trained(self.grid).cells(observations)]
 
     def action_probabilities(self, observations: np.ndarray) -> np.ndarray:
         return behaviour_probabilities(softmax(self._table(observations)), self.epsilon)
@@ -150,12 +131,7 @@ class TabularReinforce(Learner):
 
     # ----- learning ----------------------------------------------------------------
 
-    def learn(
-        self, env: Any, iterations: int, seed: int, callback: Callback | None = None
-    ) -> list[IterationRecord]:
-        seed = check_seed(seed)
-        iterations = check_positive_int("iterations", iterations)
-        env = make_vector_env(env, self.n_trajectories)
+    def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:
         if not isinstance(env.single_action_space, spaces.Discrete):
             raise ValueError(
                 f"invalid env action space {env.single_action_space}: tabular REINFORCE "
@@ -166,47 +142,24 @@ class TabularReinforce(Learner):
             raise ValueError(f"invalid env observation space {space}: a grid needs a Box")
         self.grid = Grid(space.low, space.high, self.bins)
         self.preferences = np.zeros((self.grid.n_cells, int(env.single_action_space.n)))
-        env_seed, action_seeds = np.random.SeedSequence(seed).spawn(2)
-        rng = np.random.default_rng(action_seeds)
-        self._default_rng = rng
 
-        history: list[IterationRecord] = []
-        env_steps = 0
-        started = time.perf_counter()
-        for iteration in range(1, iterations + 1):
-            clock = time.perf_counter()
-            sampled: list[Trajectory] = sample_trajectories(
-                env, self._sampling_policy, self.n_trajectories, rng,
-                seed=int(env_seed.generate_state(1)[0]) if iteration == 1 else None,
-            )
-            time_sampling = time.perf_counter() - clock
-            clock = time.perf_counter()
-            reinforce_update(
-                self.preferences,
-                [self.grid.cells(t.states) for t in sampled],
-                [t.actions for t in sampled],
-                np.array([t.trajectory_reward for t in sampled]),
-                self.step_size,
-                self.epsilon,
-            )
-            time_fit = time.perf_counter() - clock
-            env_steps += sum(t.length for t in sampled)
-            record = iteration_record(
-                iteration, sampled, env_steps, time.perf_counter() - started,
-                time_sampling=time_sampling, time_fit=time_fit,
-            )
-            history.append(record)
-            if callback is not None:
-                callback(record, self)
-        return history
+    def _update(self, sampled: list[Trajectory]) -> tuple[float, float]:
+        clock = time.perf_counter()
+        reinforce_update(
+            self.preferences,
+            [self.grid.cells(t.states) for t in sampled],
+            [t.actions for t in sampled],
+            np.array([t.trajectory_reward for t in sampled]),
+            self.step_size,
+            self.epsilon,
+        )
+        return 0.0, time.perf_counter() - clock
 
     # ----- persistence -------------------------------------------------------------
 
     def _state(self) -> dict[str, Any]:
-        if self.grid is None:
-            raise RuntimeError("the learner has no policy yet: call learn() or load() first")
         return {
-            "low": self.grid.low.tolist(),
+            "low": self._trained(self.grid).low.tolist(),
             "high": self.grid.high.tolist(),
             "preferences": self.preferences.tolist(),
         }

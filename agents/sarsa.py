@@ -49,11 +49,10 @@ from agents.base import (
     Learner,
     check_number,
     check_positive_int,
-    check_seed,
+    iteration_record,
 )
-from agents.linear_q import LinearQ, epsilon_greedy
-from agents.records import iteration_record
-from agents.sampling import Trajectory, env_horizon, make_vector_env
+from agents.linear_q import EpsilonGreedyQPolicy, LinearQ, epsilon_greedy
+from agents.sampling import Trajectory, env_horizon
 
 
 def sarsa_lambda_update(
@@ -90,7 +89,7 @@ def sarsa_lambda_update(
     return float(step_size), float(delta)
 
 
-class SarsaLambda(Learner):
+class SarsaLambda(EpsilonGreedyQPolicy, Learner):
     """Sarsa(λ), order-n Fourier basis, alpha bounds (see the module docstring).
 
     Hyperparameters, with the paper's defaults (section 4.2):
@@ -124,31 +123,8 @@ class SarsaLambda(Learner):
         self.n_trajectories = check_positive_int("n_trajectories", n_trajectories)
         self.q: LinearQ | None = None
         self.step_size = self.initial_step_size
-        self._default_rng: np.random.Generator | None = None
-
-    def get_params(self) -> dict[str, Any]:
-        return {
-            "order": self.order,
-            "discount": self.discount,
-            "trace_decay": self.trace_decay,
-            "epsilon": self.epsilon,
-            "initial_step_size": self.initial_step_size,
-            "n_trajectories": self.n_trajectories,
-        }
 
     # ----- the policy --------------------------------------------------------------
-
-    def _require_q(self) -> LinearQ:
-        if self.q is None:
-            raise RuntimeError("the learner has no policy yet: call learn() or load() first")
-        return self.q
-
-    def action_probabilities(self, observations: np.ndarray) -> np.ndarray:
-        values = self._require_q().values(np.asarray(observations, dtype=np.float64))
-        return epsilon_greedy(values, self.epsilon)
-
-    def greedy_actions(self, observations: np.ndarray) -> np.ndarray:
-        return self._require_q().values(np.asarray(observations, dtype=np.float64)).argmax(axis=1)
 
     def _choose(self, values: np.ndarray, rng: np.random.Generator) -> tuple[int, float]:
         """An ε-greedy action for one state's values, and its probability."""
@@ -163,9 +139,9 @@ class SarsaLambda(Learner):
     def learn(
         self, env: Any, iterations: int, seed: int, callback: Callback | None = None
     ) -> list[IterationRecord]:
-        seed = check_seed(seed)
-        iterations = check_positive_int("iterations", iterations)
-        env = make_vector_env(env, 1)
+        env, iterations, first_reset_seed, (rng,) = self._begin_run(
+            env, iterations, seed, num_envs=1, streams=0
+        )
         if env.num_envs != 1:
             raise ValueError(
                 f"invalid env with {env.num_envs} rows: Sarsa(λ) runs its episodes one after "
@@ -176,10 +152,6 @@ class SarsaLambda(Learner):
         )
         self.step_size = self.initial_step_size
         horizon = env_horizon(env)
-        env_seed, action_seeds = np.random.SeedSequence(seed).spawn(2)
-        rng = np.random.default_rng(action_seeds)
-        self._default_rng = rng
-        first_reset_seed: int | None = int(env_seed.generate_state(1)[0])
 
         history: list[IterationRecord] = []
         env_steps = 0
@@ -252,7 +224,7 @@ class SarsaLambda(Learner):
     # ----- persistence -------------------------------------------------------------
 
     def _state(self) -> dict[str, Any]:
-        return {"q": self._require_q().state(), "step_size": self.step_size}
+        return {"q": self._trained(self.q).state(), "step_size": self.step_size}
 
     def _restore(self, state: dict[str, Any]) -> None:
         self.q = LinearQ.from_state(state["q"])
