@@ -13,7 +13,11 @@ LightGBM call) against the number of trees in the potential.
 Part 3, learning curve: mean steps of the sampled trajectories at iterations 10, 20, 50
 and 100, median over seeds, under the paper's protocol (a fresh start state every
 episode), next to the computed optimum of ``pb_envs.reference``; for Mountain Car both
-baselines of Eq. 6, the plain mean (the default) and the importance-weighted mean.
+baselines of Eq. 6, the plain mean (the default) and the importance-weighted mean. The
+"greedy" column runs each final policy deterministically (``protocol.md``'s headline
+evaluation) from the optimum's own 200 start states (``make_vec(id, num_envs=200)``
+reset with seed 0, as ``benchmarks/optimal_steps.py`` draws them), so that its ratio to
+the optimum compares the same starts.
 
     python benchmarks/policyboost_speed.py [--seeds 5] [--iterations 100] [--skip-curve]
 """
@@ -28,6 +32,7 @@ import numpy as np
 
 import pb_envs  # noqa: F401  (registers the env ids)
 from agents import PolicyBoost
+from pb_bench.rollout import run_episodes
 from pb_envs.reference import optimal_steps
 
 AUTHORS = {  # env id: (trajectories per iteration, seconds of the authors' Java + WEKA run)
@@ -57,6 +62,13 @@ def evaluation_cost(learner: PolicyBoost, env_id: str, tree_counts: tuple[int, .
             learner.potential.increment(states, since=0, until=trees)
         costs[trees] = (time.perf_counter() - clock) / repeats * 1e6
     return costs
+
+
+def greedy_steps(learner: PolicyBoost, env_id: str) -> float:
+    """Mean steps of the greedy policy from the optimum's 200 start states."""
+    env = gym.make_vec(env_id, num_envs=200)
+    stats = run_episodes(env, lambda obs: learner.act(obs, deterministic=True), 200, seed=0)
+    return float(stats.lengths.mean())
 
 
 def main() -> None:
@@ -101,22 +113,26 @@ def main() -> None:
     points = [k for k in CURVE_POINTS if k <= args.iterations]
     print(
         f"{'env (baseline)':<22}" + "".join(f"{f'it {k}':>9}" for k in points)
-        + f"{'optimum':>10}{'ratio':>8}{'wall s':>9}"
+        + f"{'optimum':>10}{'ratio':>8}{'greedy':>9}{'ratio':>8}{'wall s':>9}"
     )
     runs = [(env_id, m, "mean") for env_id, (m, _) in AUTHORS.items()]
     runs.append(("MountainCar-PB-v0", 50, "importance"))
     for env_id, m, baseline in runs:
-        curves, clock = [], time.perf_counter()
+        curves, greedy, clock = [], [], time.perf_counter()
         for seed in range(args.seeds):
             learner = PolicyBoost(n_trajectories=m, baseline=baseline)
             history = learner.learn(env_id, args.iterations, seed)
             curves.append([history[k - 1].mean_steps for k in points])
+            greedy.append(greedy_steps(learner, env_id))
         median = np.median(np.array(curves), axis=0)
+        median_greedy = float(np.median(greedy))
         optimum = optimal_steps(env_id)["mean"]
         label = env_id if baseline == "mean" else f"{env_id} (IW)"
         print(
             f"{label:<22}" + "".join(f"{v:>9.1f}" for v in median)
-            + f"{optimum:>10.1f}{median[-1] / optimum:>7.2f}x{time.perf_counter() - clock:>9.1f}"
+            + f"{optimum:>10.1f}{median[-1] / optimum:>7.2f}x"
+            + f"{median_greedy:>9.1f}{median_greedy / optimum:>7.2f}x"
+            + f"{time.perf_counter() - clock:>9.1f}"
         )
 
 
