@@ -49,8 +49,8 @@ class MountainCarDynamics(BatchedDynamics):
         width, height = self.screen_size
         scale = width / (MAX_POSITION - MIN_POSITION)
 
-        def to_screen(x: float, lift: float = 0.0) -> tuple[float, float]:
-            return (x - MIN_POSITION) * scale, height - (lift + _height(x) * scale + 20)
+        def to_screen(x: float) -> tuple[float, float]:
+            return (x - MIN_POSITION) * scale, height - 10 - _height(x) * scale
 
         surface.fill((255, 255, 255))
         xs = np.linspace(MIN_POSITION, MAX_POSITION, 120)
@@ -63,10 +63,11 @@ class MountainCarDynamics(BatchedDynamics):
         )
         position = float(state[0])
         angle = np.arctan(3 * 0.45 * np.cos(3 * position))
-        rotation = np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
+        # The slope's angle, turned for screen coordinates (y grows downwards).
+        rotation = np.array([[np.cos(angle), np.sin(angle)], [-np.sin(angle), np.cos(angle)]])
         centre = np.array(to_screen(position))
-        body = [(-20.0, 0.0), (-20.0, 20.0), (20.0, 20.0), (20.0, 0.0)]
-        corners = [centre + rotation @ np.array([x, -(y + 10)]) for x, y in body]
+        body = [(-20.0, 0.0), (-20.0, 16.0), (20.0, 16.0), (20.0, 0.0)]
+        corners = [centre + rotation @ np.array([x, -(y + 6)]) for x, y in body]
         pygame.draw.polygon(surface, (0, 0, 0), [tuple(c) for c in corners])
         for wheel_x in (-12.0, 12.0):
             wheel = centre + rotation @ np.array([wheel_x, -6.0])
