@@ -83,10 +83,10 @@ def main() -> None:
         f"{'env':<22}{'m':>4}{'iters':>6}{'wall s':>9}{'env steps':>12}{'sample s':>10}"
         f"{'labels s':>10}{'fit s':>8}{'final':>8}{'authors s':>11}{'speed-up':>10}"
     )
-    learners = {}
+    learners, histories = {}, {}
     for env_id, (m, authors_seconds) in AUTHORS.items():
         learner, history = speed(env_id, m, args.iterations, seed=0)
-        learners[env_id] = learner
+        learners[env_id], histories[env_id] = learner, history
         wall = history[-1].wall_time
         print(
             f"{env_id:<22}{m:>4}{len(history):>6}{wall:>9.2f}{history[-1].env_steps:>12,}"
@@ -101,8 +101,18 @@ def main() -> None:
     print(f"{'env':<22}" + "".join(f"{f'{k} trees':>12}" for k in tree_counts))
     for env_id, learner in learners.items():
         costs = evaluation_cost(learner, env_id, tree_counts)
-        cells = "".join(f"{costs.get(k, float('nan')):>12.1f}" for k in tree_counts)
+        cells = "".join(f"{costs[k]:>12.1f}" if k in costs else f"{'-':>12}" for k in tree_counts)
         print(f"{env_id:<22}{cells}")
+
+    print(
+        "\nThe same runs' training curves (mean steps of the sampled trajectories); the "
+        "authors' code reached about 164 steps on Mountain Car by iteration 12 and about 102 "
+        "on Acrobot by iteration 20 under this protocol"
+    )
+    fixed_points = [k for k in (5, 12, 20, 50, 100) if k <= args.iterations]
+    print(f"{'env':<22}" + "".join(f"{f'it {k}':>9}" for k in fixed_points))
+    for env_id, history in histories.items():
+        print(f"{env_id:<22}" + "".join(f"{history[k - 1].mean_steps:>9.1f}" for k in fixed_points))
 
     if args.skip_curve:
         return
