@@ -225,7 +225,11 @@ class Learner(ABC):
         deterministic: bool = False,
         rng: np.random.Generator | None = None,
     ) -> np.ndarray:
-        """Actions for a batch: greedy, or drawn from the policy with ``rng``."""
+        """Actions for a batch: greedy, or drawn from the policy with ``rng``.
+
+        Without ``rng`` the draws continue the run's action stream after ``learn``, and
+        come from a generator seeded with 0 after ``load``, so they are reproducible.
+        """
         observations = np.asarray(observations, dtype=np.float64)
         if deterministic:
             return self.greedy_actions(observations)
