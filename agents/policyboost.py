@@ -157,9 +157,11 @@ class PolicyBoost(GibbsTreeLearner):
     - ``objective``: ``"centralised"`` (Eq. 6, the paper) or ``"ranking"`` (the authors'
       2013 objective);
     - ``baseline``: R̄_S of Eq. 6, ``"mean"`` (default) or ``"importance"`` (Eq. 6 as
-      written); the default is the plain mean because the importance-weighted one does
-      not meet the learning floors (see the closing notes of the benchmark
-      ``benchmarks/policyboost_speed.py``);
+      written). The default is the plain mean because the importance-weighted one
+      misses the learning floors: on Mountain Car (paper protocol, median of 5 seeds,
+      ``benchmarks/policyboost_speed.py``) its sampled trajectories still take 1,933
+      steps at iteration 50 and 1,654 at iteration 100, against 134 and 115 with the
+      plain mean;
     - ``label_scaling``: ``"max_abs"`` (default, the authors' code) or ``"none"``;
     - ``min_leaf_fraction``: the smallest leaf of a tree, as a fraction of the training
       examples (see :mod:`agents.potential`; the paper does not state one);
