@@ -38,7 +38,7 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from pb_envs.rendering import PygameCanvas
+from pb_envs.rendering import PygameCanvas, check_render_mode
 
 
 class BatchedDynamics:
@@ -89,11 +89,7 @@ class ClassicEnv(gym.Env[np.ndarray, np.int64]):
         render_mode: str | None = None,
         fixed_start: bool = False,
     ):
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(
-                f"invalid render_mode {render_mode!r}: expected one of "
-                f"{self.metadata['render_modes']} or None"
-            )
+        check_render_mode(render_mode, self.metadata["render_modes"])
         self.dynamics = dynamics
         self.observation_space = dynamics.observation_space
         self.action_space = dynamics.action_space
@@ -185,11 +181,7 @@ class ClassicVectorEnv(VectorEnv):
             raise ValueError(
                 f"invalid max_episode_steps {max_episode_steps!r}: expected an int >= 1"
             )
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(
-                f"invalid render_mode {render_mode!r}: expected one of "
-                f"{self.metadata['render_modes']} or None"
-            )
+        check_render_mode(render_mode, self.metadata["render_modes"])
         self.dynamics = dynamics
         self.num_envs = int(num_envs)
         self.max_episode_steps = int(max_episode_steps)

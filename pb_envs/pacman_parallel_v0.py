@@ -48,10 +48,11 @@ from pettingzoo import ParallelEnv
 from pettingzoo.utils import parallel_to_aec
 
 from pb_envs.pacman.engine import EDIBLE_TIME, INITIAL_LAIR_TIMES, LEVEL_TICKS, N_GHOSTS, GameState
-from pb_envs.pacman.env import RENDER_FPS, RendersGameZero, action_masks, check_render_mode, play
+from pb_envs.pacman.env import RENDER_FPS, RendersGameZero, action_masks, play
 from pb_envs.pacman.maze import NEUTRAL, maze
 from pb_envs.pacman.observations import features, grid, observation_space
 from pb_envs.pacman.tables import tables
+from pb_envs.rendering import check_render_mode
 
 PACMAN = "pacman_0"
 GHOSTS = tuple(f"ghost_{i}" for i in range(N_GHOSTS))

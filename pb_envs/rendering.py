@@ -14,6 +14,12 @@ from typing import Any
 import numpy as np
 
 
+def check_render_mode(render_mode: object, modes: list[str]) -> None:
+    """The one-line error for a render mode an env does not offer."""
+    if render_mode is not None and render_mode not in modes:
+        raise ValueError(f"invalid render_mode {render_mode!r}: expected one of {modes} or None")
+
+
 def import_pygame() -> Any:
     """pygame, without its start-up banner."""
     os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")

@@ -19,14 +19,10 @@ from pb_envs.pacman.maze import NEUTRAL, maze
 from pb_envs.pacman.observations import OBS_TYPES, OBSERVERS, observation_space
 from pb_envs.pacman.tables import tables
 from pb_envs.pacman.validation import check_one_of
+from pb_envs.rendering import check_render_mode
 
 DECISIONS = ("tick", "junction")
 RENDER_FPS = 30
-
-
-def check_render_mode(render_mode: object, modes: list[str]) -> None:
-    if render_mode is not None and render_mode not in modes:
-        raise ValueError(f"invalid render_mode {render_mode!r}: expected one of {modes} or None")
 
 
 def _step_over(s: GameState, life_lost: np.ndarray) -> np.ndarray:
