@@ -1,8 +1,8 @@
 """Learners and reference policies for the paper's domains.
 
 ``agents.make(name, **params)`` builds a learner by name; ``agents.load(path)`` reads a
-saved learner of any kind. ``agents`` depends on Gymnasium spaces, numpy and LightGBM
-only, never on the bench.
+saved learner of any kind. ``agents`` depends on Gymnasium, numpy, numba, LightGBM and
+``pb_core`` only, never on ``pb_envs`` or the bench.
 """
 
 from __future__ import annotations
@@ -15,8 +15,8 @@ from agents.lspi import LSPI
 from agents.nppg import NPPG
 from agents.policyboost import PolicyBoost
 from agents.reinforce import TabularReinforce
-from agents.sampling import Trajectory
 from agents.sarsa import SarsaLambda
+from pb_core.trajectory import Trajectory
 
 LEARNERS: dict[str, type[Learner]] = {
     PolicyBoost.name: PolicyBoost,

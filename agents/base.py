@@ -7,12 +7,18 @@
   returns the per-iteration :class:`IterationRecord` history. ``env`` is a registered
   env id or a gymnasium ``VectorEnv``; ``callback(record, learner)`` is called after
   every iteration.
-- ``action_probabilities(observations)`` is the policy as sampled (exploration
-  included) on a batch; ``act(observations, deterministic)`` draws from it, or takes the
-  greedy action when ``deterministic``.
+- A learner's policy is a :mod:`policy family <agents.policies>` over its preferences:
+  ``behaviour_probabilities(observations)`` is β, the policy as sampled (exploration
+  included), on a batch (discrete actions); ``act(observations, deterministic)`` draws
+  from β, or takes the family's greedy action when ``deterministic``.
 - ``save(path)`` / ``load(path)`` round-trip exactly: the loaded learner gives the same
-  action probabilities on any input. Files are JSON, written to a temporary name and
-  renamed, so a crash never leaves half a file.
+  probabilities on any input. Files are JSON, written atomically (:mod:`pb_core.files`).
+
+Random streams. The run's seed splits (``numpy.random.SeedSequence``, ``protocol.md``)
+into the env's stream, the training action stream, the learner's own streams, and an
+evaluation stream that ``act`` draws from when no generator is given. Acting never
+touches a training stream, so a callback that evaluates the learner leaves its
+training bit-identical.
 """
 
 from __future__ import annotations
@@ -20,33 +26,41 @@ from __future__ import annotations
 import inspect
 import json
 import os
-import tempfile
 import time
 from abc import ABC, abstractmethod
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
-from pathlib import Path
 from typing import Any, ClassVar
 
 import numpy as np
 
-from agents.sampling import Trajectory, make_vector_env, sample_trajectories
+from agents.episodes import make_vector_env, run_episodes
+from agents.policies import DiscreteFamily, PolicyFamily
+from pb_core.checks import check_positive_int, check_seed
+from pb_core.files import write_json_atomically
+from pb_core.trajectory import Trajectory
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
 
 
 @dataclass(frozen=True)
 class IterationRecord:
     """One iteration of a learner's training curve (``protocol.md``, curve 1).
 
-    ``mean_steps`` / ``std_steps`` are over the m trajectories sampled this iteration
-    (steps to goal, the horizon when the goal was not reached); ``env_steps`` counts
-    every environment step used so far; ``wall_time`` is seconds since ``learn``
-    started; the ``time_*`` fields split this iteration's time.
+    Over the m trajectories sampled this iteration: ``metric`` names the env's headline
+    metric (:mod:`pb_core.scoring`) and ``mean_metric`` / ``std_metric`` are its mean and
+    spread; ``mean_steps`` / ``std_steps`` the episode lengths (for the classic domains
+    the same as the headline: steps to goal, the horizon when it was not reached);
+    ``goal_rate`` the share that reached the goal. ``env_steps`` counts every
+    environment step used so far; ``wall_time`` is seconds since ``learn`` started; the
+    ``time_*`` fields split this iteration's time.
     """
 
     iteration: int
     env_steps: int
+    metric: str
+    mean_metric: float
+    std_metric: float
     mean_steps: float
     std_steps: float
     mean_return: float
@@ -74,15 +88,19 @@ def iteration_record(
     """The record of one iteration; ``env_steps`` already counts these trajectories."""
     lengths = np.array([t.length for t in trajectories])
     returns = np.array([t.total_return for t in trajectories])
+    headlines = np.array([t.headline for t in trajectories])
     return IterationRecord(
         iteration=iteration,
         env_steps=env_steps,
+        metric=trajectories[0].scoring.metric,
+        mean_metric=float(headlines.mean()),
+        std_metric=float(headlines.std()),
         mean_steps=float(lengths.mean()),
         std_steps=float(lengths.std()),
         mean_return=float(returns.mean()),
         std_return=float(returns.std()),
         mean_trajectory_reward=float(np.mean([t.trajectory_reward for t in trajectories])),
-        goal_rate=float(np.mean([t.reached_goal for t in trajectories])),
+        goal_rate=float(np.mean([t.goal_reached for t in trajectories])),
         wall_time=wall_time,
         time_sampling=time_sampling,
         time_labels=time_labels,
@@ -91,51 +109,6 @@ def iteration_record(
 
 
 Callback = Callable[[IterationRecord, "Learner"], None]
-
-
-def check_seed(seed: Any) -> int:
-    """A run's seed must be a non-negative Python or numpy int."""
-    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
-        raise TypeError(f"invalid seed {seed!r}: expected a non-negative int")
-    return int(seed)
-
-
-def check_positive_int(name: str, value: Any, minimum: int = 1) -> int:
-    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < minimum:
-        raise ValueError(f"invalid {name} {value!r}: expected an int >= {minimum}")
-    return int(value)
-
-
-def check_number(name: str, value: Any, low: float, high: float = np.inf, open_low=False) -> float:
-    ok = isinstance(value, int | float | np.integer | np.floating) and not isinstance(value, bool)
-    ok = ok and (value > low if open_low else value >= low) and value <= high
-    if not ok:
-        bound = f"> {low}" if open_low else f">= {low}"
-        rest = f" and <= {high}" if np.isfinite(high) else ""
-        raise ValueError(f"invalid {name} {value!r}: expected a number {bound}{rest}")
-    return float(value)
-
-
-def check_choice(name: str, value: Any, choices: tuple[str, ...]) -> str:
-    if value not in choices:
-        raise ValueError(f"invalid {name} {value!r}: expected one of {', '.join(choices)}")
-    return value
-
-
-def write_json_atomically(path: str | os.PathLike, document: dict[str, Any]) -> None:
-    """Write JSON to a temporary file beside ``path``, then rename it into place."""
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(
-        dir=target.parent, prefix=f".{target.name}.", suffix=".tmp"
-    )
-    try:
-        with os.fdopen(handle, "w") as stream:
-            json.dump(document, stream)
-        os.replace(temporary, target)
-    except BaseException:
-        os.unlink(temporary)
-        raise
 
 
 def read_learner_document(path: str | os.PathLike) -> dict[str, Any]:
@@ -157,11 +130,21 @@ def read_learner_document(path: str | os.PathLike) -> dict[str, Any]:
 
 
 class Learner(ABC):
-    """The common interface (see the module docstring)."""
+    """The common interface (see the module docstring).
+
+    A subclass gives ``n_trajectories`` (m), the number ``random_streams`` of generators
+    it draws from besides action sampling, its policy family ``family``, and:
+    ``_start(env, rngs)`` (set up the model for ``env`` before the first iteration),
+    ``_iteration(env, rng, reset_seed)`` (one iteration), ``_preferences(states)`` (what
+    the family reads), ``_state()`` / ``_restore(state)`` (persistence).
+    """
 
     name: ClassVar[str]
     data_arguments: ClassVar[tuple[str, ...]] = ()
     """Constructor arguments that are data, not hyperparameters: left out of get_params."""
+    random_streams: ClassVar[int] = 0
+    n_trajectories: int
+    family: PolicyFamily
 
     def get_params(self) -> dict[str, Any]:
         """The constructor's hyperparameters, read back from the attributes of their names."""
@@ -179,37 +162,89 @@ class Learner(ABC):
             raise RuntimeError("the learner has no policy yet: call learn() or load() first")
         return model
 
-    def _begin_run(
-        self, env: Any, iterations: Any, seed: Any, num_envs: int, streams: int
-    ) -> tuple[Any, int, int, list[np.random.Generator]]:
-        """What every ``learn`` starts with: checked arguments, the env, the run's seeds.
+    # ----- training ----------------------------------------------------------------
 
-        Returns ``(vector env, iterations, the env's first reset seed, generators)``:
-        the run's seed splits (``numpy.random.SeedSequence``, ``protocol.md``) into the
-        env's stream, the action-sampling stream (also the default of :meth:`act`) and
-        ``streams`` more for the learner's own draws.
-        """
-        seed = check_seed(seed)
-        iterations = check_positive_int("iterations", iterations)
-        env = make_vector_env(env, num_envs)
-        env_seed, action_seeds, *own_seeds = np.random.SeedSequence(seed).spawn(2 + streams)
-        self._default_rng = np.random.default_rng(action_seeds)
-        generators = [self._default_rng] + [np.random.default_rng(s) for s in own_seeds]
-        return env, iterations, int(env_seed.generate_state(1)[0]), generators
+    def _num_envs(self) -> int:
+        """Rows of the vector env the learner runs on: m, all sampled in lockstep."""
+        return self.n_trajectories
 
-    @abstractmethod
     def learn(
         self, env: Any, iterations: int, seed: int, callback: Callback | None = None
     ) -> list[IterationRecord]:
-        """Train; return the per-iteration history."""
+        """Train for ``iterations`` iterations; return the per-iteration history."""
+        seed = check_seed(seed)
+        iterations = check_positive_int("iterations", iterations)
+        env = make_vector_env(env, self._num_envs())
+        env_seed, action_seed, *own_seeds, act_seed = np.random.SeedSequence(seed).spawn(
+            3 + self.random_streams
+        )
+        action_rng = np.random.default_rng(action_seed)
+        self._evaluation_rng = np.random.default_rng(act_seed)
+        self._start(env, [np.random.default_rng(s) for s in own_seeds])
+        reset_seed: int | None = int(env_seed.generate_state(1)[0])
+        history: list[IterationRecord] = []
+        env_steps = 0
+        started = time.perf_counter()
+        for iteration in range(1, iterations + 1):
+            sampled, times = self._iteration(env, action_rng, reset_seed)
+            reset_seed = None
+            env_steps += sum(t.length for t in sampled)
+            record = iteration_record(
+                iteration, sampled, env_steps, time.perf_counter() - started, *times
+            )
+            history.append(record)
+            if callback is not None:
+                callback(record, self)
+        return history
 
     @abstractmethod
-    def action_probabilities(self, observations: np.ndarray) -> np.ndarray:
-        """The policy as sampled, shape ``(n, n_actions)``."""
+    def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:
+        """Set up the model for ``env``."""
 
     @abstractmethod
-    def greedy_actions(self, observations: np.ndarray) -> np.ndarray:
-        """The policy's most preferred action for every observation."""
+    def _iteration(
+        self, env: Any, rng: np.random.Generator, reset_seed: int | None
+    ) -> tuple[list[Trajectory], tuple[float, float, float]]:
+        """One iteration: its m trajectories and (sampling, label, fit) seconds.
+
+        ``rng`` is the training action stream; ``reset_seed`` seeds the env's first reset
+        of the run (None afterwards).
+        """
+
+    # ----- the policy --------------------------------------------------------------
+
+    @abstractmethod
+    def _preferences(self, states: np.ndarray) -> np.ndarray:
+        """The family's input on a batch of states (the learner must be trained)."""
+
+    def behaviour_probabilities(self, observations: np.ndarray) -> np.ndarray:
+        """β(·|s), the policy as sampled (exploration included), ``(n, n_actions)``."""
+        if not isinstance(self.family, DiscreteFamily):
+            raise TypeError("behaviour_probabilities is defined for discrete actions only")
+        return self.family.distribution(self._preferences(np.asarray(observations, np.float64)))
+
+    def act(
+        self,
+        observations: np.ndarray,
+        deterministic: bool = False,
+        rng: np.random.Generator | None = None,
+    ) -> np.ndarray:
+        """Actions for a batch: the family's greedy action, or drawn from β with ``rng``.
+
+        Without ``rng`` the draws come from the run's evaluation stream after ``learn``
+        (never a training stream: see the module docstring), and from a generator seeded
+        with 0 after ``load``, so they are reproducible.
+        """
+        preferences = self._preferences(np.asarray(observations, dtype=np.float64))
+        if deterministic:
+            return self.family.greedy(preferences)
+        if rng is None:
+            if getattr(self, "_evaluation_rng", None) is None:
+                self._evaluation_rng = np.random.default_rng(0)
+            rng = self._evaluation_rng
+        return self.family.sample(preferences, rng)[0]
+
+    # ----- persistence -------------------------------------------------------------
 
     @abstractmethod
     def _state(self) -> dict[str, Any]:
@@ -218,32 +253,6 @@ class Learner(ABC):
     @abstractmethod
     def _restore(self, state: dict[str, Any]) -> None:
         """Inverse of :meth:`_state`."""
-
-    def act(
-        self,
-        observations: np.ndarray,
-        deterministic: bool = False,
-        rng: np.random.Generator | None = None,
-    ) -> np.ndarray:
-        """Actions for a batch: greedy, or drawn from the policy with ``rng``.
-
-        Without ``rng`` the draws continue the run's action stream after ``learn``, and
-        come from a generator seeded with 0 after ``load``, so they are reproducible.
-        """
-        observations = np.asarray(observations, dtype=np.float64)
-        if deterministic:
-            return self.greedy_actions(observations)
-        if rng is None:
-            rng = self._act_rng()
-        probabilities = self.action_probabilities(observations)
-        cumulative = np.cumsum(probabilities, axis=1)
-        u = rng.random(len(observations))[:, None] * cumulative[:, -1:]
-        return np.minimum((u >= cumulative).sum(axis=1), probabilities.shape[1] - 1)
-
-    def _act_rng(self) -> np.random.Generator:
-        if getattr(self, "_default_rng", None) is None:
-            self._default_rng = np.random.default_rng(0)
-        return self._default_rng
 
     def save(self, path: str | os.PathLike) -> None:
         write_json_atomically(
@@ -270,54 +279,42 @@ class Learner(ABC):
 
 
 class BatchLearner(Learner):
-    """A learner whose iteration samples m trajectories, then updates once (``protocol.md``).
+    """A learner whose iteration samples m trajectories in lockstep, then updates once.
 
-    Subclasses give ``n_trajectories``, the number ``random_streams`` of generators
-    they draw from besides action sampling, and three methods: ``_start(env, rngs)``
-    (before the first iteration), ``_sampling_policy(states)`` (for
-    :func:`agents.sampling.sample_trajectories`) and ``_update(sampled)``, which
-    returns the seconds it spent on labels and on fitting.
+    Subclasses implement ``_update(sampled)``, which returns the seconds it spent on
+    labels and on fitting (Algorithm 1 lines 5-8 for PolicyBoost).
     """
 
-    n_trajectories: int
-    random_streams: ClassVar[int] = 0
-
     @abstractmethod
-    def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:
-        """Set up the model for ``env``."""
-
-    @abstractmethod
-    def _sampling_policy(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(behaviour probabilities, preferences) of live states, each ``(n, n_actions)``."""
-
-    @abstractmethod
-    def _update(self, sampled: list[Any]) -> tuple[float, float]:
+    def _update(self, sampled: list[Trajectory]) -> tuple[float, float]:
         """Learn from this iteration's trajectories; return (label seconds, fit seconds)."""
 
-    def learn(
-        self, env: Any, iterations: int, seed: int, callback: Callback | None = None
-    ) -> list[IterationRecord]:
-        env, iterations, reset_seed, rngs = self._begin_run(
-            env, iterations, seed, self.n_trajectories, self.random_streams
+    def _iteration(
+        self, env: Any, rng: np.random.Generator, reset_seed: int | None
+    ) -> tuple[list[Trajectory], tuple[float, float, float]]:
+        clock = time.perf_counter()
+        sampled = sample_trajectories(
+            env, self.family, self._preferences, self.n_trajectories, rng, seed=reset_seed
         )
-        self._start(env, rngs[1:])
-        history: list[IterationRecord] = []
-        env_steps = 0
-        started = time.perf_counter()
-        for iteration in range(1, iterations + 1):
-            clock = time.perf_counter()
-            sampled = sample_trajectories(
-                env, self._sampling_policy, self.n_trajectories, rngs[0],
-                seed=reset_seed if iteration == 1 else None,
-            )
-            time_sampling = time.perf_counter() - clock
-            time_labels, time_fit = self._update(sampled)
-            env_steps += sum(t.length for t in sampled)
-            record = iteration_record(
-                iteration, sampled, env_steps, time.perf_counter() - started,
-                time_sampling=time_sampling, time_labels=time_labels, time_fit=time_fit,
-            )
-            history.append(record)
-            if callback is not None:
-                callback(record, self)
-        return history
+        time_sampling = time.perf_counter() - clock
+        time_labels, time_fit = self._update(sampled)
+        return sampled, (time_sampling, time_labels, time_fit)
+
+
+def sample_trajectories(
+    env: Any,
+    family: PolicyFamily,
+    preferences: Callable[[np.ndarray], np.ndarray],
+    m: int,
+    rng: np.random.Generator,
+    seed: int | None = None,
+) -> list[Trajectory]:
+    """Algorithm 1 line 4: m trajectories of the family's behaviour policy, drawn with
+    ``rng``; each step stores the family's probability and the preferences."""
+
+    def decide(states: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        values = preferences(states)
+        actions, probabilities = family.sample(values, rng)
+        return actions, probabilities, values
+
+    return run_episodes(env, decide, m, seed=seed)

@@ -22,7 +22,11 @@ import itertools
 
 import numpy as np
 
-from agents.base import check_positive_int
+from pb_core.checks import check_positive_int
+
+MAX_FEATURES = 1_000_000
+"""The largest basis built: (order + 1)^d features (order 2 on the helicopter's 12
+dimensions is 531,441; order 3 on Ms. Pac-Man's 25 would be 4^25 ≈ 1.1e15)."""
 
 
 class FourierBasis:
@@ -43,6 +47,12 @@ class FourierBasis:
         if not (self.high > self.low).all():
             raise ValueError(f"invalid bounds [{self.low}, {self.high}]: expected high > low")
         self.dimension = len(self.low)
+        n_features = (self.order + 1) ** self.dimension  # a Python int: no overflow
+        if n_features > MAX_FEATURES:
+            raise ValueError(
+                f"invalid Fourier basis: order {self.order} over {self.dimension} dimensions "
+                f"makes {n_features:.3g} features, expected at most {MAX_FEATURES:,}"
+            )
         self.coefficients = np.array(
             list(itertools.product(range(self.order + 1), repeat=self.dimension)),
             dtype=np.float64,

@@ -3,9 +3,10 @@
     π(a|s) = exp Ψ(s, a) / Σ_b exp Ψ(s, b)          (paper, section 2.3)
     β(a|s) = (1 - ε)·π(a|s) + ε/|A|                 (ε-greedy exploration)
 
-β samples the trajectories (Algorithm 1 line 4); ``act(deterministic=True)`` takes
-argmax_a Ψ(s, a). Ψ is a :class:`~agents.potential.TreePotential`, saved as its merged
-LightGBM model, so a loaded learner gives bit-identical probabilities.
+The family (:class:`agents.policies.GibbsFamily`) samples the trajectories from β
+(Algorithm 1 line 4); ``act(deterministic=True)`` takes argmax_a Ψ(s, a). Ψ is a
+:class:`~agents.potential.TreePotential`, saved as its merged LightGBM model, so a
+loaded learner gives bit-identical probabilities.
 """
 
 from __future__ import annotations
@@ -16,32 +17,17 @@ import numpy as np
 from gymnasium import spaces
 
 from agents.base import BatchLearner
+from agents.policies import GibbsFamily
 from agents.potential import TreePotential
-
-
-def softmax(preferences: np.ndarray) -> np.ndarray:
-    shifted = np.exp(preferences - preferences.max(axis=1, keepdims=True))
-    return shifted / shifted.sum(axis=1, keepdims=True)
-
-
-def behaviour_probabilities(policy: np.ndarray, epsilon: float) -> np.ndarray:
-    """β = (1 - ε)·π + ε/|A| for whole distributions, shape ``(n, n_actions)``."""
-    return (1.0 - epsilon) * policy + epsilon / policy.shape[1]
-
-
-def behaviour_probabilities_of(
-    policy_probs: np.ndarray, epsilon: float, n_actions: int
-) -> np.ndarray:
-    """β(a_t|s_t) from π(a_t|s_t): the probability of the taken action, exploration included."""
-    return (1.0 - epsilon) * policy_probs + epsilon / n_actions
 
 
 class GibbsTreeLearner(BatchLearner):
     """A batch learner whose policy is Gibbs over a LightGBM tree potential.
 
     Subclasses set ``initial_potential`` (Ψ0) and have the attributes ``epsilon``,
-    ``tree_depth``, ``min_leaf_fraction`` and ``num_threads``; they implement
-    ``_update`` and may extend ``_start``.
+    ``tree_depth``, ``min_leaf_fraction`` and ``num_threads``, and ``family``, a
+    :class:`~agents.policies.GibbsFamily` of their ε; they implement ``_update`` and may
+    extend ``_start``.
     """
 
     initial_potential: ClassVar[float]
@@ -49,6 +35,7 @@ class GibbsTreeLearner(BatchLearner):
     tree_depth: int
     min_leaf_fraction: float
     num_threads: int
+    family: GibbsFamily
     potential: TreePotential | None = None
 
     def _new_potential(self, n_actions: int) -> TreePotential:
@@ -68,18 +55,8 @@ class GibbsTreeLearner(BatchLearner):
             )
         self.potential = self._new_potential(int(env.single_action_space.n))
 
-    def action_probabilities(self, observations: np.ndarray) -> np.ndarray:
-        potential = self._trained(self.potential)
-        preferences = potential.values(np.asarray(observations, dtype=np.float64))
-        return behaviour_probabilities(softmax(preferences), self.epsilon)
-
-    def greedy_actions(self, observations: np.ndarray) -> np.ndarray:
-        potential = self._trained(self.potential)
-        return potential.values(np.asarray(observations, dtype=np.float64)).argmax(axis=1)
-
-    def _sampling_policy(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        preferences = self.potential.values(states)
-        return behaviour_probabilities(softmax(preferences), self.epsilon), preferences
+    def _preferences(self, states: np.ndarray) -> np.ndarray:
+        return self._trained(self.potential).values(states)
 
     def _state(self) -> dict[str, Any]:
         potential = self._trained(self.potential)

@@ -1,13 +1,8 @@
-"""Linear action values over a Fourier basis, and the ε-greedy policy over them.
+"""Linear action values over a Fourier basis, and the policy half of a learner over them.
 
 Q(s, a) = w_a · φ(s): one weight vector per action over the basis features
 (:mod:`agents.fourier`). Shared by Sarsa(λ) and LSPI, which differ only in how they
-set the weights.
-
-The ε-greedy policy splits the greedy mass 1 - ε evenly among tied maximisers (a fresh
-Q = 0 ties every action, and a first-index tie-break would push one action only), and
-gives ε/|A| to every action. The greedy action (``greedy_actions``, deterministic
-evaluation) is the first maximiser.
+set the weights; both act ε-greedily over Q (:class:`agents.policies.EpsilonGreedyFamily`).
 """
 
 from __future__ import annotations
@@ -18,13 +13,6 @@ import numpy as np
 from gymnasium import spaces
 
 from agents.fourier import FourierBasis
-
-
-def epsilon_greedy(values: np.ndarray, epsilon: float) -> np.ndarray:
-    """β(·|s) for a batch of action values ``(n, A)``, ties split evenly."""
-    best = values == values.max(axis=1, keepdims=True)
-    greedy = best / best.sum(axis=1, keepdims=True)
-    return (1.0 - epsilon) * greedy + epsilon / values.shape[1]
 
 
 class LinearQ:
@@ -74,16 +62,11 @@ class LinearQ:
         return q
 
 
-class EpsilonGreedyQPolicy:
-    """The policy half of a learner holding a :class:`LinearQ` as ``q`` and ``epsilon``."""
+class LinearQPolicy:
+    """The policy half of a learner holding a :class:`LinearQ` as ``q``: its preferences are
+    Q(s, ·), read by the learner's ε-greedy family."""
 
     q: LinearQ | None
-    epsilon: float
 
-    def action_probabilities(self, observations: np.ndarray) -> np.ndarray:
-        values = self._trained(self.q).values(np.asarray(observations, dtype=np.float64))
-        return epsilon_greedy(values, self.epsilon)
-
-    def greedy_actions(self, observations: np.ndarray) -> np.ndarray:
-        q = self._trained(self.q)
-        return q.values(np.asarray(observations, dtype=np.float64)).argmax(axis=1)
+    def _preferences(self, states: np.ndarray) -> np.ndarray:
+        return self._trained(self.q).values(states)

@@ -7,7 +7,7 @@ Q(s, a) = w_a · φ(s) over the Fourier basis (:mod:`agents.fourier`,
 :mod:`agents.linear_q`); φ(s, a) is φ(s) in the block of action a, zeros elsewhere.
 
 ## One iteration (``protocol.md``)
-1. Sample m trajectories in lockstep (:func:`agents.sampling.sample_trajectories`) with
+1. Sample m trajectories in lockstep (:func:`agents.base.sample_trajectories`) with
    the ε-greedy policy over the current Q (ties split evenly; the first iteration's
    Q = 0 makes it uniform). The policy is fixed during sampling, so lockstep rows are
    exactly m independent rollouts.
@@ -52,9 +52,15 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from agents.base import BatchLearner, check_number, check_positive_int
-from agents.linear_q import EpsilonGreedyQPolicy, LinearQ, epsilon_greedy
-from agents.sampling import Trajectory
+from agents.base import BatchLearner
+from agents.linear_q import LinearQ, LinearQPolicy
+from agents.policies import EpsilonGreedyFamily
+from pb_core.checks import check_number, check_positive_int
+from pb_core.trajectory import Trajectory
+
+MAX_SYSTEM_SIZE = 10_000
+"""The largest LSTDQ system LSPI solves, features × actions: its matrix A takes
+8·size² bytes (800 MB at the limit; Acrobot's 256 features × 3 actions take 4.7 MB)."""
 
 
 def lstdq_fixed_terms(
@@ -136,12 +142,12 @@ def transitions(trajectories: list[Trajectory]) -> dict[str, np.ndarray]:
         "states": [], "actions": [], "rewards": [], "next_states": [], "terminal": []
     }
     for t in trajectories:
-        keep = t.length if t.reached_goal else t.length - 1
+        keep = t.length if t.terminated else t.length - 1
         if keep <= 0:
             continue
         next_states = np.concatenate((t.states[1:], t.states[-1:]))  # last one: terminal
         terminal = np.zeros(t.length, dtype=np.bool_)
-        terminal[-1] = t.reached_goal
+        terminal[-1] = t.terminated
         parts["states"].append(t.states[:keep])
         parts["actions"].append(t.actions[:keep])
         parts["rewards"].append(t.rewards[:keep])
@@ -150,7 +156,7 @@ def transitions(trajectories: list[Trajectory]) -> dict[str, np.ndarray]:
     return {key: np.concatenate(value) for key, value in parts.items() if value}
 
 
-class LSPI(EpsilonGreedyQPolicy, BatchLearner):
+class LSPI(LinearQPolicy, BatchLearner):
     """LSPI with LSTDQ on an order-n Fourier basis (see the module docstring).
 
     Hyperparameters, with the paper's defaults (section 4.2) where it gives them:
@@ -181,6 +187,7 @@ class LSPI(EpsilonGreedyQPolicy, BatchLearner):
         self.order = check_positive_int("order", order, minimum=0)
         self.discount = check_number("discount", discount, 0.0, 1.0)
         self.epsilon = check_number("epsilon", epsilon, 0.0, 1.0)
+        self.family = EpsilonGreedyFamily(self.epsilon)
         self.n_trajectories = check_positive_int("n_trajectories", n_trajectories)
         self.max_samples = check_positive_int("max_samples", max_samples)
         self.ridge = check_number("ridge", ridge, 0.0)
@@ -192,18 +199,19 @@ class LSPI(EpsilonGreedyQPolicy, BatchLearner):
         self.policy_iterations: list[int] = []
         self._samples: _SampleSet | None = None
 
-    # ----- the policy --------------------------------------------------------------
-
-    def _sampling_policy(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        values = self.q.values(states)
-        return epsilon_greedy(values, self.epsilon), values
-
     # ----- learning ----------------------------------------------------------------
 
     def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:
         self.q = LinearQ.for_spaces(
             env.single_observation_space, env.single_action_space, self.order
         )
+        size = self.q.basis.n_features * self.q.n_actions
+        if size > MAX_SYSTEM_SIZE:
+            raise ValueError(
+                f"invalid env for LSPI: {self.q.basis.n_features} features × {self.q.n_actions} "
+                f"actions make an LSTDQ system of size {size:,} ({8 * size**2 / 2**30:.1f} GiB), "
+                f"expected at most {MAX_SYSTEM_SIZE:,}"
+            )
         self.policy_iterations = []
         self._samples = _SampleSet(self.max_samples)
 

@@ -27,16 +27,10 @@ Exploration. The trajectories are sampled ε-greedily, β = (1 - ε)·π + ε/|A
 sampler stores β(a_t|s_t) of every action taken (``Trajectory.behaviour_probs``). The
 labels use π as NPPG does (no importance correction).
 
-## Policy families, and the continuous version
-The labels see the policy only through a family object's
-``gradient(preferences, actions)``, ∂π(a_t|s_t)/∂Ψ at the taken actions;
-:class:`GibbsFamily` is the discrete case (Eq. 3), and the rest of the policy (sampling,
-probabilities, persistence) is :class:`agents.gibbs.GibbsTreeLearner`'s. The Gaussian
-policy for continuous actions (the helicopter) plugs in as a family with
-∂π/∂Ψ = 2π(a|s)(a - Ψ(s))/σ² (Eq. 4) next to a Gaussian counterpart of that base class,
-whose potential is Ψ(s), one output per action dimension (the paper's independent
-inputs) and which samples a ~ N(Ψ(s), σ²); the labels and the boosting loop stay as
-here. It is written with the helicopter env, which does not exist yet.
+## Policy families
+The labels see the policy only through its family's ``gradient(preferences, actions)``,
+∂π(a_t|s_t)/∂Ψ at the taken actions (:mod:`agents.policies`): Eq. 3 for the Gibbs family
+here, Eq. 4 for the Gaussian family of continuous actions.
 """
 
 from __future__ import annotations
@@ -47,19 +41,11 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from agents.base import check_number, check_positive_int
-from agents.gibbs import GibbsTreeLearner, softmax
+from agents.gibbs import GibbsTreeLearner
+from agents.policies import DifferentiableFamily, GibbsFamily
 from agents.potential import TreePotential
-from agents.sampling import Trajectory
-
-
-class GibbsFamily:
-    """π(a|s) = exp Ψ(s, a) / Σ_b exp Ψ(s, b), over discrete actions."""
-
-    def gradient(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
-        """∂π(a_t|s_t)/∂Ψ(s_t, a_t) = π(1 - π), Eq. 3."""
-        chosen = softmax(preferences)[np.arange(len(actions)), actions]
-        return chosen * (1.0 - chosen)
+from pb_core.checks import check_number, check_positive_int
+from pb_core.trajectory import Trajectory
 
 
 def reward_to_go(rewards: np.ndarray) -> np.ndarray:
@@ -70,7 +56,7 @@ def reward_to_go(rewards: np.ndarray) -> np.ndarray:
 def nppg_examples(
     trajectories: list[Trajectory],
     stationary_rate: float,
-    family: GibbsFamily,
+    family: DifferentiableFamily,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The point-wise gradient examples (states, actions, labels) of the module docstring.
 
@@ -130,7 +116,7 @@ class NPPG(GibbsTreeLearner):
             "min_leaf_fraction", min_leaf_fraction, 0.0, 1.0, open_low=True
         )
         self.num_threads = check_positive_int("num_threads", num_threads)
-        self.family = GibbsFamily()
+        self.family = GibbsFamily(self.epsilon)
         self.potential: TreePotential | None = None
 
     # ----- learning ----------------------------------------------------------------

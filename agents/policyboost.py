@@ -73,11 +73,12 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from agents.base import check_choice, check_number, check_positive_int
-from agents.gibbs import GibbsTreeLearner, behaviour_probabilities_of, softmax
+from agents.gibbs import GibbsTreeLearner
+from agents.policies import GibbsFamily, softmax
 from agents.pools import BestPool, ReservoirPool
 from agents.potential import TreePotential
-from agents.sampling import Trajectory
+from pb_core.checks import check_choice, check_number, check_positive_int
+from pb_core.trajectory import Trajectory
 
 OBJECTIVES = ("centralised", "ranking")
 BASELINES = ("importance", "mean")
@@ -96,7 +97,8 @@ def centralised_labels(
     ``action_probs[i][t]`` is π(a_t|s_t) of trajectory i under the current policy.
     """
     m = len(trajectory_rewards)
-    behaviour = [behaviour_probabilities_of(p, epsilon, n_actions) for p in action_probs]
+    family = GibbsFamily(epsilon)
+    behaviour = [family.behaviour_of(p, n_actions) for p in action_probs]
     if baseline == "importance":
         # R̄_S of Eq. 6: weights 1/p^π(τ_i), normalised, computed in log space.
         log_p = np.array([np.log(b).sum() for b in behaviour])
@@ -105,8 +107,8 @@ def centralised_labels(
     else:
         mean_reward = float(np.mean(trajectory_rewards))
     return [
-        (reward - mean_reward) / m * (1.0 - epsilon) * p * (1.0 - p) / b
-        for reward, p, b in zip(trajectory_rewards, action_probs, behaviour, strict=True)
+        (reward - mean_reward) / m * family.log_gradient_of(p, n_actions)
+        for reward, p in zip(trajectory_rewards, action_probs, strict=True)
     ]
 
 
@@ -207,7 +209,10 @@ class PolicyBoost(GibbsTreeLearner):
         self.num_threads = check_positive_int("num_threads", num_threads)
         self.demonstrations = list(demonstrations or [])
         if not all(isinstance(d, Trajectory) for d in self.demonstrations):
-            raise TypeError("invalid demonstrations: expected a list of agents.sampling.Trajectory")
+            raise ValueError(
+                "invalid demonstrations: expected a list of pb_core.trajectory.Trajectory"
+            )
+        self.family = GibbsFamily(self.epsilon)
         self.potential: TreePotential | None = None
         self._best: BestPool | None = None
         self._uniform: ReservoirPool | None = None
@@ -276,10 +281,9 @@ class PolicyBoost(GibbsTreeLearner):
             )
             scale = self.label_scaling == "max_abs"
         else:
-            log_p = np.array([
-                np.log(behaviour_probabilities_of(p, self.epsilon, n_actions)).sum()
-                for p in action_probs
-            ])
+            log_p = np.array(
+                [np.log(self.family.behaviour_of(p, n_actions)).sum() for p in action_probs]
+            )
             labels = ranking_labels(
                 rewards, log_p,
                 [s.trajectory.behaviour_probs for s in training],

@@ -1,34 +1,41 @@
-"""Reference policies: fixed controllers that the leaderboard shows next to learners.
+"""Reference controllers of the classic domains: fixed policies that the leaderboard shows
+next to the learners.
 
-A policy maps a batch of observations to a batch of actions with
-``act(observations, deterministic)``; its random draws come from a generator seeded
-at construction. Every policy takes ``(action_space, seed)``. ``POLICY_ENVS`` says
-which env ids a policy fits (``None``: every env with a Discrete action space).
+The project's one controller protocol (the Ms. Pac-Man controllers of
+``pb_envs.pacman.controllers`` follow it too):
+
+- ``Controller(env, seed=None)``: built for the env it drives (a single env or a vector
+  env: it reads the action space, or more of the env if it needs to); its random draws
+  come from a generator seeded with ``seed``; a deterministic controller ignores it.
+- ``act(observations, deterministic=False)``: the actions for the batch of observations
+  the env just returned, ``(n,)``. ``deterministic`` is accepted for the common
+  interface with the learners; a controller has no other mode.
+
+``CONTROLLERS`` names them; ``CONTROLLER_ENVS`` says which env ids each fits.
 """
 
 from __future__ import annotations
+
+from typing import Any
 
 import numpy as np
 from gymnasium import spaces
 
 
-def _check_discrete(action_space: spaces.Space, n: int | None = None) -> spaces.Discrete:
-    if not isinstance(action_space, spaces.Discrete):
-        raise TypeError(f"invalid action space {action_space}: expected a Discrete space")
-    if n is not None and (action_space.n != n or action_space.start != 0):
-        raise TypeError(f"invalid action space {action_space}: expected Discrete({n})")
-    return action_space
+def _discrete_space(env: Any, n: int | None = None) -> spaces.Discrete:
+    space = getattr(env, "single_action_space", None) or env.action_space
+    if not isinstance(space, spaces.Discrete):
+        raise ValueError(f"invalid env action space {space}: expected a Discrete space")
+    if n is not None and (space.n != n or space.start != 0):
+        raise ValueError(f"invalid env action space {space}: expected Discrete({n})")
+    return space
 
 
 class RandomPolicy:
-    """Uniform over a discrete action space, for every env: the floor of every table.
+    """Uniform over a discrete action space, for every env: the floor of every table."""
 
-    ``deterministic`` is accepted for the common interface and ignored: a uniform
-    policy has no greedy action.
-    """
-
-    def __init__(self, action_space: spaces.Discrete, seed: int | None = None):
-        self.action_space = _check_discrete(action_space)
+    def __init__(self, env: Any, seed: int | None = None):
+        self.action_space = _discrete_space(env)
         self.rng = np.random.default_rng(seed)
 
     def act(self, observations: np.ndarray, deterministic: bool = False) -> np.ndarray:
@@ -39,14 +46,13 @@ class RandomPolicy:
 class CorridorNearerExitPolicy:
     """Corridor World: walk to the nearer exit (left below x = 5, right from x = 5 on).
 
-    The optimal behaviour of the spec (``classic-domains.md``); it is deterministic, so
-    ``seed`` and ``deterministic`` are accepted for the common interface and unused.
+    The optimal behaviour of the spec (``classic-domains.md``); deterministic.
     """
 
     MIDDLE = 5.0
 
-    def __init__(self, action_space: spaces.Discrete, seed: int | None = None):
-        self.action_space = _check_discrete(action_space, 2)
+    def __init__(self, env: Any, seed: int | None = None):
+        self.action_space = _discrete_space(env, 2)
 
     def act(self, observations: np.ndarray, deterministic: bool = False) -> np.ndarray:
         position = np.asarray(observations, dtype=np.float64)[:, 0]
@@ -57,42 +63,27 @@ class MountainCarVelocityPolicy:
     """Mountain Car: push with the sign of the velocity (right when v >= 0, else left).
 
     Pumping energy into the swing every step; at v = 0 (the start can have it) the car
-    pushes right. Deterministic: ``seed`` and ``deterministic`` are unused.
+    pushes right. Deterministic.
     """
 
-    def __init__(self, action_space: spaces.Discrete, seed: int | None = None):
-        self.action_space = _check_discrete(action_space, 3)
+    def __init__(self, env: Any, seed: int | None = None):
+        self.action_space = _discrete_space(env, 3)
 
     def act(self, observations: np.ndarray, deterministic: bool = False) -> np.ndarray:
         velocity = np.asarray(observations, dtype=np.float64)[:, 1]
         return np.where(velocity >= 0.0, 2, 0).astype(np.int64)  # 2 = right, 0 = left
 
 
-REFERENCE_POLICIES = {
+CONTROLLERS = {
     "random": RandomPolicy,
     "nearer-exit": CorridorNearerExitPolicy,
     "velocity-sign": MountainCarVelocityPolicy,
 }
-"""Reference policies by name: each takes ``(action_space, seed)``."""
+"""The classic domains' reference controllers by name."""
 
-POLICY_ENVS: dict[str, tuple[str, ...] | None] = {
+CONTROLLER_ENVS: dict[str, tuple[str, ...] | None] = {
     "random": None,
     "nearer-exit": ("CorridorWorld-PB-v0",),
     "velocity-sign": ("MountainCar-PB-v0",),
 }
-"""The env ids each reference policy is written for (``None``: every env)."""
-
-
-def check_policy_fits(policy: str, env_id: str) -> None:
-    """A clear error when the named controller was not written for ``env_id``."""
-    if policy not in REFERENCE_POLICIES:
-        raise ValueError(
-            f"unknown reference policy {policy!r}: expected one of "
-            f"{', '.join(sorted(REFERENCE_POLICIES))}"
-        )
-    envs = POLICY_ENVS[policy]
-    if envs is not None and env_id not in envs:
-        raise ValueError(
-            f"reference policy {policy!r} does not fit {env_id!r}: it is written for "
-            f"{', '.join(envs)}"
-        )
+"""The env ids each controller is written for (``None``: every env with discrete actions)."""

@@ -17,7 +17,7 @@ cells and Acrobot 10^4, about as many cells as a 50-trajectory iteration can vis
 repeatedly (a finer grid leaves most cells with a handful of visits per iteration).
 
 ## Update (one per iteration, on the m trajectories just sampled)
-With R(τ) the paper's trajectory reward (:attr:`agents.sampling.Trajectory.trajectory_reward`)
+With R(τ) the paper's trajectory reward (:attr:`pb_core.trajectory.Trajectory.trajectory_reward`)
 and the mean baseline b = (1/m) Σ_i R(τ_i):
 
     θ[c, a] += (η/m) Σ_i (R(τ_i) - b) Σ_t 1[c(s_t) = c] · w_t · (1[a = a_t] - π(a|s_t))
@@ -35,9 +35,13 @@ from typing import Any, ClassVar
 import numpy as np
 from gymnasium import spaces
 
-from agents.base import BatchLearner, check_number, check_positive_int
-from agents.gibbs import behaviour_probabilities, softmax
-from agents.sampling import Trajectory
+from agents.base import BatchLearner
+from agents.policies import GibbsFamily, softmax
+from pb_core.checks import check_number, check_positive_int
+from pb_core.trajectory import Trajectory
+
+MAX_TABLE_ENTRIES = 10_000_000
+"""The largest table (cells × actions) REINFORCE builds: 80 MB of float64 preferences."""
 
 
 class Grid:
@@ -53,8 +57,8 @@ class Grid:
         if self.low.shape != self.high.shape or not (self.high > self.low).all():
             raise ValueError(f"invalid bounds [{self.low}, {self.high}]: expected high > low")
         self.bins = int(bins)
-        self.n_cells = self.bins ** len(self.low)
-        self._strides = self.bins ** np.arange(len(self.low))
+        self.n_cells = self.bins ** len(self.low)  # a Python int: no overflow
+        self._strides = self.bins ** np.arange(len(self.low), dtype=np.int64)
 
     def cells(self, states: np.ndarray) -> np.ndarray:
         """The cell index of every state of a batch ``(n, d)``."""
@@ -111,23 +115,15 @@ class TabularReinforce(BatchLearner):
         self.epsilon = check_number("epsilon", epsilon, 0.0, 1.0)
         self.n_trajectories = check_positive_int("n_trajectories", n_trajectories)
         self.bins = check_positive_int("bins", bins)
+        self.family = GibbsFamily(self.epsilon)
         self.grid: Grid | None = None
         self.preferences: np.ndarray | None = None
 
     # ----- the policy --------------------------------------------------------------
 
-    def _table(self, observations: np.ndarray) -> np.ndarray:
-        return self.preferences[self._trained(self.grid).cells(observations)]
-
-    def action_probabilities(self, observations: np.ndarray) -> np.ndarray:
-        return behaviour_probabilities(softmax(self._table(observations)), self.epsilon)
-
-    def greedy_actions(self, observations: np.ndarray) -> np.ndarray:
-        return self._table(observations).argmax(axis=1)
-
-    def _sampling_policy(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        preferences = self._table(states)
-        return behaviour_probabilities(softmax(preferences), self.epsilon), preferences
+    def _preferences(self, states: np.ndarray) -> np.ndarray:
+        """θ[c(s), ·], the table rows of the states' cells."""
+        return self.preferences[self._trained(self.grid).cells(states)]
 
     # ----- learning ----------------------------------------------------------------
 
@@ -140,8 +136,16 @@ class TabularReinforce(BatchLearner):
         space = env.single_observation_space
         if not isinstance(space, spaces.Box):
             raise ValueError(f"invalid env observation space {space}: a grid needs a Box")
+        n_actions = int(env.single_action_space.n)
+        entries = self.bins ** int(np.prod(space.shape)) * n_actions
+        if entries > MAX_TABLE_ENTRIES:
+            raise ValueError(
+                f"invalid env for tabular REINFORCE: {self.bins} bins over "
+                f"{int(np.prod(space.shape))} observation dimensions and {n_actions} actions "
+                f"make {entries:.3g} table entries, expected at most {MAX_TABLE_ENTRIES:,}"
+            )
         self.grid = Grid(space.low, space.high, self.bins)
-        self.preferences = np.zeros((self.grid.n_cells, int(env.single_action_space.n)))
+        self.preferences = np.zeros((self.grid.n_cells, n_actions))
 
     def _update(self, sampled: list[Trajectory]) -> tuple[float, float]:
         clock = time.perf_counter()

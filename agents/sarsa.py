@@ -17,7 +17,8 @@ Q(s, a) = w_a · φ(s) over the order-3 Fourier basis (:mod:`agents.fourier`,
 
 where φ(s, a) is φ(s) in the block of action a and zeros elsewhere, and D is the
 diagonal of the per-basis rates 1/‖c_i‖ (1 for c = 0), so that feature i learns at
-α_i = α/‖c_i‖ (Konidaris et al., section 4). α starts at 1.
+α_i = α/‖c_i‖ (Konidaris et al., section 4). α starts at the hyperparameter
+``step_size`` (1, Dabney & Barto); the bounded α the run has reached is ``alpha``.
 
 The bound uses the scaled traces D e. That is what keeps Dabney & Barto's guarantee
 with per-basis rates: the update changes the TD error on the same transition to
@@ -43,16 +44,13 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from agents.base import (
-    Callback,
-    IterationRecord,
-    Learner,
-    check_number,
-    check_positive_int,
-    iteration_record,
-)
-from agents.linear_q import EpsilonGreedyQPolicy, LinearQ, epsilon_greedy
-from agents.sampling import Trajectory, env_horizon
+from agents.base import Learner
+from agents.episodes import env_horizon
+from agents.linear_q import LinearQ, LinearQPolicy
+from agents.policies import EpsilonGreedyFamily
+from pb_core.checks import check_number, check_positive_int
+from pb_core.scoring import scoring_of
+from pb_core.trajectory import Trajectory
 
 
 def sarsa_lambda_update(
@@ -65,7 +63,7 @@ def sarsa_lambda_update(
     next_features: np.ndarray | None,
     next_action: int,
     discount: float,
-    step_size: float,
+    alpha: float,
 ) -> tuple[float, float]:
     """One TD update (module docstring), after ``traces`` already hold φ(s, a).
 
@@ -84,12 +82,12 @@ def sarsa_lambda_update(
             scaled_traces[action] @ features
         )
     if x < 0.0:
-        step_size = min(step_size, 1.0 / -x)
-    weights += (step_size * delta) * scaled_traces
-    return float(step_size), float(delta)
+        alpha = min(alpha, 1.0 / -x)
+    weights += (alpha * delta) * scaled_traces
+    return float(alpha), float(delta)
 
 
-class SarsaLambda(EpsilonGreedyQPolicy, Learner):
+class SarsaLambda(LinearQPolicy, Learner):
     """Sarsa(λ), order-n Fourier basis, alpha bounds (see the module docstring).
 
     Hyperparameters, with the paper's defaults (section 4.2):
@@ -98,7 +96,7 @@ class SarsaLambda(EpsilonGreedyQPolicy, Learner):
     - ``discount`` γ in [0, 1] (1.0);
     - ``trace_decay`` λ in [0, 1] (0.9), accumulating traces;
     - ``epsilon`` ε in [0, 1] (0.01), ε-greedy;
-    - ``initial_step_size``: α before any bound (1.0, Dabney & Barto);
+    - ``step_size``: α before any bound (1.0, Dabney & Barto); the bounded α is ``alpha``;
     - ``n_trajectories`` m (50): episodes per iteration.
     """
 
@@ -110,38 +108,25 @@ class SarsaLambda(EpsilonGreedyQPolicy, Learner):
         discount: float = 1.0,
         trace_decay: float = 0.9,
         epsilon: float = 0.01,
-        initial_step_size: float = 1.0,
+        step_size: float = 1.0,
         n_trajectories: int = 50,
     ):
         self.order = check_positive_int("order", order, minimum=0)
         self.discount = check_number("discount", discount, 0.0, 1.0)
         self.trace_decay = check_number("trace_decay", trace_decay, 0.0, 1.0)
         self.epsilon = check_number("epsilon", epsilon, 0.0, 1.0)
-        self.initial_step_size = check_number(
-            "initial_step_size", initial_step_size, 0.0, open_low=True
-        )
+        self.step_size = check_number("step_size", step_size, 0.0, open_low=True)
         self.n_trajectories = check_positive_int("n_trajectories", n_trajectories)
+        self.family = EpsilonGreedyFamily(self.epsilon)
         self.q: LinearQ | None = None
-        self.step_size = self.initial_step_size
-
-    # ----- the policy --------------------------------------------------------------
-
-    def _choose(self, values: np.ndarray, rng: np.random.Generator) -> tuple[int, float]:
-        """An ε-greedy action for one state's values, and its probability."""
-        probabilities = epsilon_greedy(values[None, :], self.epsilon)[0]
-        cumulative = np.cumsum(probabilities)
-        drawn = np.searchsorted(cumulative, rng.random() * cumulative[-1], side="right")
-        action = int(min(drawn, len(values) - 1))
-        return action, float(probabilities[action])
+        self.alpha = self.step_size
 
     # ----- learning ----------------------------------------------------------------
 
-    def learn(
-        self, env: Any, iterations: int, seed: int, callback: Callback | None = None
-    ) -> list[IterationRecord]:
-        env, iterations, first_reset_seed, (rng,) = self._begin_run(
-            env, iterations, seed, num_envs=1, streams=0
-        )
+    def _num_envs(self) -> int:
+        return 1
+
+    def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:
         if env.num_envs != 1:
             raise ValueError(
                 f"invalid env with {env.num_envs} rows: Sarsa(λ) runs its episodes one after "
@@ -150,31 +135,25 @@ class SarsaLambda(EpsilonGreedyQPolicy, Learner):
         self.q = LinearQ.for_spaces(
             env.single_observation_space, env.single_action_space, self.order
         )
-        self.step_size = self.initial_step_size
-        horizon = env_horizon(env)
+        self.alpha = self.step_size
 
-        history: list[IterationRecord] = []
-        env_steps = 0
-        started = time.perf_counter()
-        for iteration in range(1, iterations + 1):
-            clock = time.perf_counter()
-            episodes = []
-            for _ in range(self.n_trajectories):
-                episodes.append(self._episode(env, rng, horizon, first_reset_seed))
-                first_reset_seed = None
-            env_steps += sum(e.length for e in episodes)
-            record = iteration_record(
-                iteration, episodes, env_steps, time.perf_counter() - started,
-                time_sampling=time.perf_counter() - clock,
-            )
-            history.append(record)
-            if callback is not None:
-                callback(record, self)
-        return history
+    def _iteration(
+        self, env: Any, rng: np.random.Generator, reset_seed: int | None
+    ) -> tuple[list[Trajectory], tuple[float, float, float]]:
+        """m episodes of online Sarsa(λ), one after another (module docstring)."""
+        clock = time.perf_counter()
+        episodes = []
+        for _ in range(self.n_trajectories):
+            episodes.append(self._episode(env, rng, reset_seed))
+            reset_seed = None
+        return episodes, (time.perf_counter() - clock, 0.0, 0.0)
 
-    def _episode(
-        self, env: Any, rng: np.random.Generator, horizon: int, reset_seed: int | None
-    ) -> Trajectory:
+    def _choose(self, values: np.ndarray, rng: np.random.Generator) -> tuple[int, float]:
+        """An ε-greedy action for one state's values, and its probability."""
+        actions, probabilities = self.family.sample(values[None, :], rng)
+        return int(actions[0]), float(probabilities[0])
+
+    def _episode(self, env: Any, rng: np.random.Generator, reset_seed: int | None) -> Trajectory:
         """One episode of online Sarsa(λ) (module docstring)."""
         q = self.q
         weights, basis = q.weights, q.basis
@@ -189,7 +168,7 @@ class SarsaLambda(EpsilonGreedyQPolicy, Learner):
         step_action = np.zeros(1, dtype=np.int64)
         while True:
             step_action[0] = action
-            observations, reward, terminated, truncated, _ = env.step(step_action)
+            observations, reward, terminated, truncated, info = env.step(step_action)
             states.append(state)
             actions.append(action)
             probabilities.append(probability)
@@ -197,35 +176,39 @@ class SarsaLambda(EpsilonGreedyQPolicy, Learner):
             traces *= decay
             traces[action] += features
             if terminated[0]:
-                self.step_size, _ = sarsa_lambda_update(
+                self.alpha, _ = sarsa_lambda_update(
                     weights, traces, rate_scales, features, action, rewards[-1], None, 0,
-                    self.discount, self.step_size,
+                    self.discount, self.alpha,
                 )
                 break
             state = observations[0]
             next_features = basis.features(state)
             next_action, probability = self._choose(weights @ next_features, rng)
-            self.step_size, _ = sarsa_lambda_update(
+            self.alpha, _ = sarsa_lambda_update(
                 weights, traces, rate_scales, features, action, rewards[-1], next_features,
-                next_action, self.discount, self.step_size,
+                next_action, self.discount, self.alpha,
             )
             if truncated[0]:
                 break
             features, action = next_features, next_action
+        scoring = scoring_of(env)
         return Trajectory(
             states=np.array(states),
             actions=np.array(actions, dtype=np.int64),
             behaviour_probs=np.array(probabilities),
             rewards=np.array(rewards),
-            reached_goal=bool(terminated[0]),
-            horizon=horizon,
+            terminated=bool(terminated[0]),
+            truncated=bool(truncated[0]),
+            goal_reached=bool(scoring.goal_reached(terminated, info)[0]),
+            horizon=env_horizon(env),
+            scoring=scoring,
         )
 
     # ----- persistence -------------------------------------------------------------
 
     def _state(self) -> dict[str, Any]:
-        return {"q": self._trained(self.q).state(), "step_size": self.step_size}
+        return {"q": self._trained(self.q).state(), "alpha": self.alpha}
 
     def _restore(self, state: dict[str, Any]) -> None:
         self.q = LinearQ.from_state(state["q"])
-        self.step_size = float(state["step_size"])
+        self.alpha = float(state["alpha"])

@@ -34,6 +34,7 @@ import gymnasium as gym
 import numpy as np
 
 import pb_envs
+from pb_envs import acrobot, mountain_car
 from pb_envs.acrobot import AcrobotDynamics
 from pb_envs.corridor_world import CORRIDOR_LENGTH, NOISE_SCALE, STEP_SIZE
 from pb_envs.mountain_car import MountainCarDynamics
@@ -208,10 +209,11 @@ def compute_all() -> list[dict]:
     jobs = {
         "CorridorWorld-PB-v0": lambda starts: corridor_reference(starts),
         "MountainCar-PB-v0": lambda starts: search_reference(
-            "MountainCar-PB-v0", MountainCarDynamics(), starts, MOUNTAIN_CAR_GRID, 2000
+            "MountainCar-PB-v0", MountainCarDynamics(), starts, MOUNTAIN_CAR_GRID,
+            mountain_car.HORIZON,
         ),
         "Acrobot-PB-v0": lambda starts: search_reference(
-            "Acrobot-PB-v0", AcrobotDynamics("authors"), starts, ACROBOT_GRID, 2000
+            "Acrobot-PB-v0", AcrobotDynamics("authors"), starts, ACROBOT_GRID, acrobot.HORIZON
         ),
     }
     results = []

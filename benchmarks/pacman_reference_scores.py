@@ -6,7 +6,8 @@ seeded from ``--seed``. Printed per controller: mean ± sd of the final score, t
 standard error of the mean, the share of levels cleared, the mean number of ticks,
 and the original simulator's figure from ``shared/specs/pacman.md`` (about 500 for
 random moves; about 2,750 and 85% cleared for the greedy pill eater) with the gap in
-standard errors, the peer measurement of this benchmark.
+standard errors, the peer measurement of this benchmark. Controllers are named as in
+``pb_envs.pacman.controllers.CONTROLLERS``.
 
     python benchmarks/pacman_reference_scores.py [--games 1000] [--seed 0]
 """
@@ -18,15 +19,10 @@ import time
 
 import numpy as np
 
-from pb_envs.pacman.controllers import (
-    GreedyPillController,
-    RandomController,
-    RandomNoReverseController,
-    StarterController,
-    play_games,
-)
+from pb_envs.pacman.controllers import CONTROLLERS, play_games
+from pb_envs.pacman.env import PacManVectorEnv
 
-SIMULATOR = {"random": (500, None), "greedy nearest pill": (2750, 0.85)}
+SIMULATOR = {"random": (500, None), "greedy": (2750, 0.85)}
 
 
 def main() -> None:
@@ -34,12 +30,13 @@ def main() -> None:
     parser.add_argument("--games", type=int, default=1000)
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
+    # Seeds 0-3 for the controllers (the deterministic ones ignore theirs), 4-7 for
+    # the ghosts of their games.
     seeds = np.random.SeedSequence(args.seed).spawn(8)
+    env = PacManVectorEnv(args.games)  # the env they are built for; play_games needs no env
     controllers = {
-        "random": RandomController(np.random.default_rng(seeds[0])),
-        "random no reverse": RandomNoReverseController(np.random.default_rng(seeds[1])),
-        "greedy nearest pill": GreedyPillController(),
-        "starter rules": StarterController(),
+        name: controller(env, seed=seeds[index])
+        for index, (name, controller) in enumerate(CONTROLLERS.items())
     }
     print(
         f"{'controller':<20} {'score mean ± sd':>18} {'s.e.':>6} {'cleared':>8} "

@@ -10,7 +10,15 @@ observation) as the ceiling. A figure is game ticks per second summed over the b
 ticks/s single, 100,000 ticks/s batched) and, for the native vector env, over its
 ``SyncVectorEnv`` peer. Each figure is the best of ``--repeats`` timings.
 
-    python benchmarks/pacman_throughput.py [--seconds 1.0] [--repeats 3]
+Then the learners' sampling case: 50 rows of the native vector env (features), the
+random controller, stepped until every row's episode has ended once, in NEXT_STEP mode
+(the rows that ended are reset and played on, for nothing) and in DISABLED mode (they
+are frozen: neither played nor observed). Both modes run the same ``--batches`` seeds;
+printed are the steps, the game ticks played, the wall time summed over the batches
+(best of ``--repeats``) and NEXT_STEP's time over each mode's, the speed-up.
+
+    python benchmarks/pacman_throughput.py [--seconds 1.0] [--repeats 3] [--batches 5]
+        [--learners-only]
 """
 
 from __future__ import annotations
@@ -21,13 +29,17 @@ import time
 import gymnasium as gym
 import numpy as np
 from env_throughput import best_of  # the sibling script's best-of-repeats timing
+from gymnasium.vector import AutoresetMode
 
 import pb_envs  # noqa: F401  (registers the ids)
-from pb_envs.pacman.engine import GameState, advance, draw_uniforms
+from pb_envs.pacman.controllers import RandomController
+from pb_envs.pacman.engine import advance, draw_uniforms
 from pb_envs.pacman.env import PacManEnv
 from pb_envs.pacman.ghosts import random_ghosts
+from pb_envs.pacman.state import GameState
 
 SINGLE_GOAL, BATCHED_GOAL = 10_000, 100_000
+LEARNER_ROWS = 50
 
 
 def single_rate(env: gym.Env, steps: int) -> float:
@@ -94,11 +106,46 @@ ROWS = (
 )
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seconds", type=float, default=1.0, help="rough length of one timing")
-    parser.add_argument("--repeats", type=int, default=3)
-    args = parser.parse_args()
+def until_every_row_ended(mode: AutoresetMode, seed: int) -> tuple[float, int, int]:
+    """One learners' batch: ``(seconds, steps, ticks played)`` until every row has ended."""
+    env = gym.make_vec("PacMan-PB-v0", num_envs=LEARNER_ROWS, autoreset_mode=mode)
+    controller = RandomController(env, seed=seed)
+    ended = np.zeros(LEARNER_ROWS, dtype=np.bool_)
+    steps = ticks = 0
+    began = time.perf_counter()
+    observations, _ = env.reset(seed=seed)
+    while not ended.all():
+        observations, _, terminated, truncated, info = env.step(controller.act(observations))
+        ended |= terminated | truncated
+        steps += 1
+        ticks += int(info["ticks"].sum())
+    return time.perf_counter() - began, steps, ticks
+
+
+def learners_case(batches: int, repeats: int) -> None:
+    print(
+        f"\nlearners' case: {LEARNER_ROWS} rows, random controller, until every row's "
+        f"episode ended once; {batches} batches (seeds 0..{batches - 1})"
+    )
+    print(
+        f"{'autoreset mode':<16} {'steps':>8} {'ticks played':>13} {'seconds':>9} "
+        f"{'speed-up':>9}"
+    )
+    baseline = None
+    for mode in (AutoresetMode.NEXT_STEP, AutoresetMode.DISABLED):
+        timings = []
+        for _ in range(repeats):
+            batches_run = [until_every_row_ended(mode, seed) for seed in range(batches)]
+            timings.append(sum(seconds for seconds, _, _ in batches_run))
+        seconds = min(timings)
+        steps = sum(batch_steps for _, batch_steps, _ in batches_run)
+        ticks = sum(batch_ticks for _, _, batch_ticks in batches_run)
+        baseline = baseline or seconds
+        print(f"{mode.name:<16} {steps:>8,} {ticks:>13,} {seconds:9.2f} {baseline / seconds:9.2f}")
+
+
+def throughput(args: argparse.Namespace) -> None:
+    """The ticks-per-second table."""
     print(f"{'variant':<28} {'batch':>6} {'ticks/s':>12} {'/ goal':>8} {'/ peer':>8}")
     peer = None
     for name, batch, make, measure in ROWS:
@@ -116,6 +163,18 @@ def main() -> None:
         rate = max(engine_rate(batch, steps) for _ in range(args.repeats))
         goal = SINGLE_GOAL if batch == 1 else BATCHED_GOAL
         print(f"{'engine only (ceiling)':<28} {batch:>6} {rate:12,.0f} {rate / goal:8.2f} {'-':>8}")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seconds", type=float, default=1.0, help="rough length of one timing")
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--batches", type=int, default=5, help="learners' batches per mode")
+    parser.add_argument("--learners-only", action="store_true", help="only the learners' case")
+    args = parser.parse_args()
+    if not args.learners_only:
+        throughput(args)
+    learners_case(args.batches, args.repeats)
 
 
 if __name__ == "__main__":

@@ -32,7 +32,7 @@ import numpy as np
 
 import pb_envs  # noqa: F401  (registers the env ids)
 from agents import PolicyBoost
-from pb_bench.rollout import run_episodes
+from agents.episodes import run_episodes
 from pb_envs.reference import optimal_steps
 
 AUTHORS = {  # env id: (trajectories per iteration, seconds of the authors' Java + WEKA run)
@@ -67,8 +67,10 @@ def evaluation_cost(learner: PolicyBoost, env_id: str, tree_counts: tuple[int, .
 def greedy_steps(learner: PolicyBoost, env_id: str) -> float:
     """Mean steps of the greedy policy from the optimum's 200 start states."""
     env = gym.make_vec(env_id, num_envs=200)
-    stats = run_episodes(env, lambda obs: learner.act(obs, deterministic=True), 200, seed=0)
-    return float(stats.lengths.mean())
+    greedy = run_episodes(
+        env, lambda obs: (learner.act(obs, deterministic=True), None, None), 200, seed=0
+    )
+    return float(np.mean([t.headline for t in greedy]))
 
 
 def main() -> None:

@@ -6,11 +6,11 @@ import argparse
 import sys
 
 import gymnasium as gym
-from tqdm import tqdm
+import numpy as np
 
 import pb_envs
-from agents.reference import REFERENCE_POLICIES, check_policy_fits
-from pb_bench.rollout import run_episodes
+from pb_bench.controllers import all_controller_names
+from pb_bench.rollout import rollout
 
 
 def _env_id(value: str) -> str:
@@ -33,9 +33,12 @@ def _positive_int(value: str) -> int:
 
 def _seed(value: str) -> int:
     try:
-        return int(value)
+        number = int(value)
     except ValueError:
         raise argparse.ArgumentTypeError(f"invalid seed {value!r}: expected an int") from None
+    if number < 0:
+        raise argparse.ArgumentTypeError(f"invalid seed {value!r}: expected an int >= 0")
+    return number
 
 
 def cmd_envs(args: argparse.Namespace) -> int:
@@ -52,21 +55,19 @@ def cmd_envs(args: argparse.Namespace) -> int:
 
 def cmd_rollout(args: argparse.Namespace) -> int:
     try:
-        check_policy_fits(args.policy, args.env_id)
+        episodes = rollout(args.env_id, args.policy, args.episodes, args.seed, args.num_envs)
     except ValueError as error:
         print(f"pb-bench rollout: error: {error}", file=sys.stderr)
         sys.exit(2)
-    env = gym.make_vec(args.env_id, num_envs=args.num_envs)
-    policy = REFERENCE_POLICIES[args.policy](env.single_action_space, seed=args.seed)
-    with tqdm(total=args.episodes, desc=f"{args.policy} on {args.env_id}", unit="ep") as bar:
-        stats = run_episodes(
-            env, policy.act, args.episodes, seed=args.seed, on_episode=lambda: bar.update(1)
-        )
-    env.close()
+    lengths = np.array([t.length for t in episodes])
+    returns = np.array([t.total_return for t in episodes])
+    headlines = np.array([t.headline for t in episodes])
     print(
         f"{args.env_id}  policy {args.policy}  episodes {args.episodes}  seed {args.seed}\n"
-        f"steps  mean {stats.lengths.mean():.2f}  std {stats.lengths.std():.2f}\n"
-        f"return mean {stats.returns.mean():.2f}  std {stats.returns.std():.2f}"
+        f"{episodes[0].scoring.metric}  mean {headlines.mean():.2f}  std {headlines.std():.2f}\n"
+        f"steps  mean {lengths.mean():.2f}  std {lengths.std():.2f}\n"
+        f"return mean {returns.mean():.2f}  std {returns.std():.2f}\n"
+        f"goal reached {np.mean([t.goal_reached for t in episodes]):.0%}"
     )
     return 0
 
@@ -76,13 +77,13 @@ def build_parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(dest="command", required=True)
     envs = commands.add_parser("envs", help="list the registered envs")
     envs.set_defaults(run=cmd_envs)
-    rollout = commands.add_parser("rollout", help="run episodes of a policy on a vector env")
-    rollout.add_argument("env_id", type=_env_id)
-    rollout.add_argument("--policy", default="random", choices=sorted(REFERENCE_POLICIES))
-    rollout.add_argument("--episodes", type=_positive_int, default=100)
-    rollout.add_argument("--seed", type=_seed, default=0)
-    rollout.add_argument("--num-envs", type=_positive_int, default=50)
-    rollout.set_defaults(run=cmd_rollout)
+    rollout_parser = commands.add_parser("rollout", help="run episodes of a policy on a vector env")
+    rollout_parser.add_argument("env_id", type=_env_id)
+    rollout_parser.add_argument("--policy", default="random", choices=all_controller_names())
+    rollout_parser.add_argument("--episodes", type=_positive_int, default=100)
+    rollout_parser.add_argument("--seed", type=_seed, default=0)
+    rollout_parser.add_argument("--num-envs", type=_positive_int, default=50)
+    rollout_parser.set_defaults(run=cmd_rollout)
     return parser
 
 

@@ -1,61 +1,35 @@
-"""Run whole episodes of a policy on a native vector env and collect their lengths and returns."""
+"""Rollouts of a reference controller: n episodes on a native vector env.
+
+The run's seed splits (``numpy.random.SeedSequence``, as in the learners) into the env's
+stream and the controller's, so the two never draw the same numbers.
+"""
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass
-
-import gymnasium as gym
 import numpy as np
 
-
-@dataclass(frozen=True)
-class EpisodeStats:
-    """Per-episode lengths (steps) and undiscounted returns, in episode order."""
-
-    lengths: np.ndarray
-    returns: np.ndarray
+from agents.episodes import make_vector_env, run_episodes
+from pb_bench.controllers import make_controller
+from pb_core.checks import check_positive_int, check_seed
+from pb_core.trajectory import Trajectory
 
 
-def run_episodes(
-    env: gym.vector.VectorEnv,
-    act: Callable[[np.ndarray], np.ndarray],
-    episodes: int,
-    seed: int,
-    on_episode: Callable[[], None] | None = None,
-) -> EpisodeStats:
-    """Run exactly ``episodes`` episodes, spread over the env's rows.
+def rollout_seeds(seed: int) -> tuple[int, int]:
+    """(env reset seed, controller seed) of a rollout with ``seed``."""
+    env_seed, controller_seed = np.random.SeedSequence(check_seed(seed)).spawn(2)
+    return int(env_seed.generate_state(1)[0]), int(controller_seed.generate_state(1)[0])
 
-    Row i runs episodes i, i + K, i + 2K, ... (K = ``num_envs``) and stops when its
-    share is done, so that the sample is not biased towards short episodes, which
-    would finish first. ``env`` must use NEXT_STEP autoreset (every env of
-    ``pb_envs`` does).
-    """
-    if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
-        raise ValueError(f"invalid episodes {episodes!r}: expected an int >= 1")
-    num_envs = env.num_envs
-    quota = np.array([len(range(i, episodes, num_envs)) for i in range(num_envs)])
-    done_count = np.zeros(num_envs, dtype=np.int64)
-    lengths = np.zeros(num_envs, dtype=np.int64)
-    returns = np.zeros(num_envs)
-    out_lengths = np.zeros(episodes, dtype=np.int64)
-    out_returns = np.zeros(episodes)
-    observations, _ = env.reset(seed=seed)
-    resetting = np.zeros(num_envs, dtype=np.bool_)
-    while (done_count < quota).any():
-        actions = act(observations)
-        observations, rewards, terminated, truncated, _ = env.step(actions)
-        counting = ~resetting & (done_count < quota)
-        lengths += counting
-        returns += np.where(counting, rewards, 0.0)
-        finished = counting & (terminated | truncated)
-        for row in np.flatnonzero(finished):
-            index = row + num_envs * done_count[row]
-            out_lengths[index], out_returns[index] = lengths[row], returns[row]
-            done_count[row] += 1
-            if on_episode is not None:
-                on_episode()
-        lengths[finished] = 0
-        returns[finished] = 0.0
-        resetting = terminated | truncated
-    return EpisodeStats(out_lengths, out_returns)
+
+def rollout(
+    env_id: str, controller: str, episodes: int, seed: int, num_envs: int = 50
+) -> list[Trajectory]:
+    """``episodes`` episodes of the named controller on ``env_id``, in episode order."""
+    episodes = check_positive_int("episodes", episodes)
+    num_envs = check_positive_int("num_envs", num_envs)
+    env_seed, controller_seed = rollout_seeds(seed)
+    env = make_vector_env(env_id, min(num_envs, episodes))
+    try:
+        policy = make_controller(controller, env_id, env, controller_seed)
+        return run_episodes(env, lambda obs: (policy.act(obs), None, None), episodes, env_seed)
+    finally:
+        env.close()

@@ -3,17 +3,23 @@
 Gymnasium 1.x discovers no plugins, so importing this package is what registers the
 ids. Every env has a string ``entry_point`` (the single env, wrapped by ``TimeLimit``
 at ``max_episode_steps``) and a ``vector_entry_point`` (a native numpy vector env,
-which ``gymnasium.make_vec(id, num_envs=N)`` returns).
+which ``gymnasium.make_vec(id, num_envs=N)`` returns). The classic domains' modules
+are imported here for their horizons (their ``HORIZON``), which is why importing the
+package imports numba.
 """
 
 from __future__ import annotations
 
 import gymnasium as gym
 
+from pb_envs import acrobot, corridor_world, mountain_car
+
+# id: (module, class name prefix, horizon); each horizon is its env module's HORIZON,
+# which its vector env's default max_episode_steps also is.
 CLASSIC_ENVS = {
-    "CorridorWorld-PB-v0": ("corridor_world", "CorridorWorld", 200),
-    "MountainCar-PB-v0": ("mountain_car", "MountainCar", 2000),
-    "Acrobot-PB-v0": ("acrobot", "Acrobot", 2000),
+    "CorridorWorld-PB-v0": ("corridor_world", "CorridorWorld", corridor_world.HORIZON),
+    "MountainCar-PB-v0": ("mountain_car", "MountainCar", mountain_car.HORIZON),
+    "Acrobot-PB-v0": ("acrobot", "Acrobot", acrobot.HORIZON),
 }
 PACMAN_ID = "PacMan-PB-v0"
 

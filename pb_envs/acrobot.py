@@ -15,6 +15,7 @@ from typing import Any, ClassVar
 import numba
 import numpy as np
 from gymnasium import spaces
+from gymnasium.vector import AutoresetMode
 
 from pb_envs.classic import BatchedDynamics, ClassicEnv, ClassicVectorEnv
 
@@ -29,6 +30,8 @@ MAX_VEL_1 = 4 * np.pi
 MAX_VEL_2 = 9 * np.pi
 GOAL_HEIGHT = 1.0
 DYNAMICS_VARIANTS = ("authors", "book")
+# The authors' horizon: the registration's max_episode_steps and the vector env's default.
+HORIZON = 2000
 
 
 class AcrobotDynamics(BatchedDynamics):
@@ -58,9 +61,13 @@ class AcrobotDynamics(BatchedDynamics):
         return rng.uniform(-0.5, 0.5, size=(n, 4))
 
     def transition(
-        self, states: np.ndarray, actions: np.ndarray, rng: np.random.Generator
+        self,
+        states: np.ndarray,
+        actions: np.ndarray,
+        rng: np.random.Generator,
+        skipped: np.ndarray | None = None,
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        return acrobot_transition(states, actions, self.coupling_sign)
+        return acrobot_transition(states, actions, self.coupling_sign, skipped)
 
     def draw(self, surface: Any, state: np.ndarray) -> None:
         from pb_envs.rendering import import_pygame
@@ -92,9 +99,10 @@ def tip_height(theta1: np.ndarray | float, theta2: np.ndarray | float) -> np.nda
 
 @numba.njit(cache=True)
 def acrobot_transition(
-    states: np.ndarray, actions: np.ndarray, coupling_sign: float
+    states: np.ndarray, actions: np.ndarray, coupling_sign: float, skipped: np.ndarray | None
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """One step of every row: the sub-steps, clips, clamps, goal test and reward.
+    """One step of every row not ``skipped``: the sub-steps, clips, clamps, goal test and
+    reward (a skipped row: :meth:`BatchedDynamics.transition`).
 
     The equations of :class:`AcrobotEnv`'s docstring, each evaluated as written there,
     left to right (the order the hand-checked test steps follow).
@@ -105,6 +113,11 @@ def acrobot_transition(
     rewards = np.empty(len(states))
     terminated = np.empty(len(states), dtype=np.bool_)
     for row in range(len(states)):
+        if skipped is not None and skipped[row]:
+            next_states[row] = states[row]
+            rewards[row] = 0.0
+            terminated[row] = False
+            continue
         theta1, theta2 = states[row, 0], states[row, 1]
         dtheta1, dtheta2 = states[row, 2], states[row, 3]
         torque = actions[row] - 1.0
@@ -188,7 +201,12 @@ class AcrobotEnv(ClassicEnv):
 
     ## Episode end
     Terminated when the tip height -(l1·cos θ1 + l2·cos(θ1 + θ2)) > 1; truncated after
-    2000 steps (``max_episode_steps`` of the registration).
+    ``HORIZON`` = 2000 steps (``max_episode_steps`` of the registration).
+
+    Scored by steps to goal: ``metadata["episode_scoring"]`` is
+    :data:`pb_core.scoring.STEPS_TO_GOAL`. Every termination is the tip above the line, the goal;
+    an episode scores its number of steps, the horizon if it was truncated first
+    (lower is better).
 
     ## Differences from Gymnasium's ``Acrobot-v1``
     Gymnasium integrates the book's dynamics with RK4 over one 0.2 s step, wraps the
@@ -196,6 +214,14 @@ class AcrobotEnv(ClassicEnv):
     U(-0.1, 0.1), rewards 0 at the goal and truncates at 500 steps. Here: the authors'
     semi-implicit Euler with 4 sub-steps, clamped angles, raw observations, U(-0.5, 0.5)
     starts, +1 at the goal, 2000 steps.
+
+    ## Vector env
+    ``gymnasium.make_vec(id, num_envs)`` returns the native :class:`AcrobotVectorEnv`:
+    every row follows these equations and, with the same seed, ``num_envs=1``
+    reproduces this env. Its ``autoreset_mode`` is ``AutoresetMode.NEXT_STEP`` (the
+    default) or ``AutoresetMode.DISABLED`` (an ended row freezes until
+    ``reset(options={"reset_mask": mask})`` restarts it), as
+    :class:`pb_envs.classic.ClassicVectorEnv` documents.
 
     ## Version history
     - v0: first version, the authors' semantics.
@@ -219,12 +245,13 @@ class AcrobotVectorEnv(ClassicVectorEnv):
     def __init__(
         self,
         num_envs: int = 1,
-        max_episode_steps: int = 2000,
+        max_episode_steps: int = HORIZON,
         render_mode: str | None = None,
         fixed_start: bool = False,
         dynamics: str = "authors",
+        autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
     ):
         super().__init__(
             AcrobotDynamics(dynamics), num_envs, max_episode_steps,
-            render_mode=render_mode, fixed_start=fixed_start,
+            render_mode=render_mode, fixed_start=fixed_start, autoreset_mode=autoreset_mode,
         )

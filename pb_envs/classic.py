@@ -10,14 +10,16 @@ the start state at a reset, then the transition noise of each step. With the sam
 seed, ``num_envs=1`` therefore reproduces the single env's trajectory exactly.
 
 Speed. Each domain's transition is a loop over the rows compiled by numba (a runtime
-dependency), and so are the vector env's action check and episode clocks: at the
-batch sizes the learners use (tens of rows) a numpy operation costs about a
-microsecond of call overhead whatever it computes, so a step written as numpy
-operations costs its number of operations, while one compiled call does the whole
-step. Random draws stay numpy draws from the env's generator, made before the
-compiled call, so the random stream is the one numpy code would draw. The kernels
-are compiled at their first call and cached next to the module (numba's
-``cache=True``), so only the first process after an install or an edit compiles.
+dependency), and so are the vector env's episode clocks and the action checks of
+:mod:`pb_envs.actions`: at the batch sizes the learners use (tens of rows) a numpy
+operation costs about a microsecond of call overhead whatever it computes, so a step
+written as numpy operations costs its number of operations, while one compiled call
+does the whole step. For the same reason the rows a vector step does not simulate
+(ended episodes) are skipped inside the transition's loop, not picked out with numpy.
+Random draws stay numpy draws from the env's generator, made before the compiled
+call, so the random stream is the one numpy code would draw. The kernels are compiled
+at their first call and cached next to the module (numba's ``cache=True``), so only
+the first process after an install or an edit compiles.
 
 Start states. ``fixed_start=False`` (the default, the "paper" protocol of
 ``protocol.md``) draws a fresh start state at every reset. ``fixed_start=True`` (the
@@ -25,6 +27,16 @@ Start states. ``fixed_start=False`` (the default, the "paper" protocol of
 state at the first reset after seeding, and every later episode starts from it,
 until ``reset(seed=...)`` is called again with a seed, which draws a new one. In the
 vector env all rows share that one start state.
+
+Actions. A dynamics declares its action space, ``Discrete`` or a floating ``Box`` (the
+helicopter's), and whether it clips out-of-bound ``Box`` actions itself
+(:attr:`BatchedDynamics.clips_actions`). Both envs check every action with
+:mod:`pb_envs.actions` before anything changes and pass the dynamics the actions in the
+space's dtype, so a float action reaches a continuous domain untruncated.
+
+Scoring. Both envs' instance metadata carry the dynamics'
+:attr:`BatchedDynamics.episode_scoring` as ``metadata["episode_scoring"]``
+(:mod:`pb_core.scoring`): steps to goal for the three classic domains.
 """
 
 from __future__ import annotations
@@ -38,6 +50,9 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
+from pb_core.scoring import STEPS_TO_GOAL, EpisodeScoring
+from pb_envs.actions import check_action, validated_actions
+from pb_envs.autoreset import checked_autoreset_mode, checked_reset_mask
 from pb_envs.rendering import PygameCanvas, check_render_mode
 
 
@@ -46,12 +61,27 @@ class BatchedDynamics:
 
     Subclasses set the class attributes and implement :meth:`sample_starts`,
     :meth:`transition` and :meth:`draw`. States are float64 arrays of shape ``(n, d)``;
-    actions are int64 arrays of shape ``(n,)``. :meth:`transition` is a thin call of
-    a numba kernel that loops over the rows (see the module docstring).
+    actions are arrays of shape ``(n, *action_space.shape)`` in ``action_space.dtype``:
+    int64 of shape ``(n,)`` for a ``Discrete`` space, floats of shape ``(n, k)`` for a
+    ``Box``. :meth:`transition` is a thin call of a numba kernel that loops over the
+    rows (see the module docstring).
+
+    Attributes:
+        action_space: ``Discrete``, or a ``Box`` of a floating dtype.
+        clips_actions: for a ``Box`` space, whether :meth:`transition` clips actions
+            outside the bounds into them itself (the helicopter does, as its original
+            simulator did). If so, the envs accept any finite action of the space's
+            shape and pass it on as given; if not (the default), an action outside the
+            bounds is an error. A ``Discrete`` space ignores it.
+        episode_scoring: how the domain's episodes are scored (:mod:`pb_core.scoring`),
+            carried by both envs' ``metadata["episode_scoring"]``; by default
+            :data:`~pb_core.scoring.STEPS_TO_GOAL`, the classic goal tasks' scoring.
     """
 
     observation_space: spaces.Box
-    action_space: spaces.Discrete
+    action_space: spaces.Discrete | spaces.Box
+    clips_actions: ClassVar[bool] = False
+    episode_scoring: ClassVar[EpisodeScoring] = STEPS_TO_GOAL
     screen_size: ClassVar[tuple[int, int]]
 
     def sample_starts(self, rng: np.random.Generator, n: int) -> np.ndarray:
@@ -59,9 +89,20 @@ class BatchedDynamics:
         raise NotImplementedError
 
     def transition(
-        self, states: np.ndarray, actions: np.ndarray, rng: np.random.Generator
+        self,
+        states: np.ndarray,
+        actions: np.ndarray,
+        rng: np.random.Generator,
+        skipped: np.ndarray | None = None,
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Return ``(next_states, rewards, terminated)`` for a batch of transitions."""
+        """Return ``(next_states, rewards, terminated)`` for a batch of transitions.
+
+        ``skipped``, a bool array of shape ``(n,)`` (None: no row), marks the rows not
+        to simulate: each keeps its state, with reward 0 and not terminated, and draws
+        no random numbers. The other rows draw theirs in row order, exactly what a
+        batch of only them would draw. The vector env skips the rows whose episode has
+        ended (module docstring, "Speed").
+        """
         raise NotImplementedError
 
     def observe(self, states: np.ndarray) -> np.ndarray:
@@ -73,13 +114,11 @@ class BatchedDynamics:
         raise NotImplementedError
 
 
-def invalid_action_error(action: Any, space: spaces.Space) -> ValueError:
-    """The one-line error for an action outside its space."""
-    return ValueError(f"invalid action {action!r}: expected an element of {space}")
+class ClassicEnv(gym.Env[np.ndarray, Any]):
+    """A single env running a :class:`BatchedDynamics` on a batch of one state.
 
-
-class ClassicEnv(gym.Env[np.ndarray, np.int64]):
-    """A single env running a :class:`BatchedDynamics` on a batch of one state."""
+    Its instance's metadata is the class's plus the dynamics' ``"episode_scoring"``.
+    """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"]}
 
@@ -91,6 +130,7 @@ class ClassicEnv(gym.Env[np.ndarray, np.int64]):
     ):
         check_render_mode(render_mode, self.metadata["render_modes"])
         self.dynamics = dynamics
+        self.metadata = {**self.metadata, "episode_scoring": dynamics.episode_scoring}
         self.observation_space = dynamics.observation_space
         self.action_space = dynamics.action_space
         self.render_mode = render_mode
@@ -116,10 +156,9 @@ class ClassicEnv(gym.Env[np.ndarray, np.int64]):
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if self.state is None:
             raise RuntimeError("call reset() before step()")
-        if not self.action_space.contains(action):
-            raise invalid_action_error(action, self.action_space)
+        action = check_action(action, self.action_space, self.dynamics.clips_actions)
         next_states, rewards, terminated = self.dynamics.transition(
-            self.state[None], np.array([action], dtype=np.int64), self.np_random
+            self.state[None], np.array([action], dtype=self.action_space.dtype), self.np_random
         )
         self.state = next_states[0]
         if self.render_mode == "human":
@@ -150,12 +189,30 @@ class ClassicEnv(gym.Env[np.ndarray, np.int64]):
 
 
 class ClassicVectorEnv(VectorEnv):
-    """A native numpy vector env over a :class:`BatchedDynamics`, NEXT_STEP autoreset.
+    """A native numpy vector env over a :class:`BatchedDynamics`.
 
-    A row whose episode ended (terminated, or truncated at ``max_episode_steps``) is
-    reset by the next ``step``: that call ignores the row's action and returns the
-    new start observation with reward 0 and both flags False, as Gymnasium's
-    NEXT_STEP autoreset mode specifies.
+    Autoreset, ``autoreset_mode`` (a Gymnasium ``AutoresetMode`` or its string value):
+
+    - ``NEXT_STEP`` (the default): a row whose episode ended (terminated, or truncated
+      at ``max_episode_steps``) is reset by the next ``step``: that call ignores the
+      row's action and returns the new start observation with reward 0 and both flags
+      False, as Gymnasium's NEXT_STEP autoreset mode specifies.
+    - ``DISABLED``: a row whose episode ended is frozen. Later steps ignore its action,
+      do not simulate it and draw no random numbers for it; they return its last
+      observation with reward 0 and both flags False, and its clock (``steps``) stays
+      at the episode's length, until a masked reset restarts it. A sampler that runs a
+      batch of episodes to their ends uses it, so that rows that ended early cost
+      nothing.
+
+    Resets. ``reset()`` restarts every row. ``reset(options={"reset_mask": mask})``,
+    ``mask`` a bool numpy array of shape ``(num_envs,)`` with at least one True (in
+    either mode), restarts exactly the masked rows, drawing their start states in row
+    order (with ``fixed_start``, the fixed start), and returns every row's observation;
+    with a ``seed`` too, the generator is reseeded first (and with ``fixed_start`` a new
+    fixed start drawn, as in a full reset).
+
+    The instance's metadata is the class's plus the chosen ``"autoreset_mode"`` and the
+    dynamics' ``"episode_scoring"``.
     """
 
     metadata: ClassVar[dict[str, Any]] = {
@@ -170,6 +227,7 @@ class ClassicVectorEnv(VectorEnv):
         max_episode_steps: int,
         render_mode: str | None = None,
         fixed_start: bool = False,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
     ):
         if isinstance(num_envs, bool) or not isinstance(num_envs, int | np.integer) or num_envs < 1:
             raise ValueError(f"invalid num_envs {num_envs!r}: expected an int >= 1")
@@ -182,6 +240,13 @@ class ClassicVectorEnv(VectorEnv):
                 f"invalid max_episode_steps {max_episode_steps!r}: expected an int >= 1"
             )
         check_render_mode(render_mode, self.metadata["render_modes"])
+        mode = checked_autoreset_mode(autoreset_mode)
+        self.metadata = {
+            **self.metadata,
+            "autoreset_mode": mode,
+            "episode_scoring": dynamics.episode_scoring,
+        }
+        self._freezes_ended_rows = mode == AutoresetMode.DISABLED
         self.dynamics = dynamics
         self.num_envs = int(num_envs)
         self.max_episode_steps = int(max_episode_steps)
@@ -193,6 +258,8 @@ class ClassicVectorEnv(VectorEnv):
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.states: np.ndarray | None = None
         self.steps = np.zeros(self.num_envs, dtype=np.int64)
+        # The rows whose episode has ended and not restarted yet: at the previous step
+        # (NEXT_STEP), at any step since their reset (DISABLED).
         self.prev_done = np.zeros(self.num_envs, dtype=np.bool_)
         self._num_prev_done = 0
         self._fixed_start_state: np.ndarray | None = None
@@ -207,6 +274,8 @@ class ClassicVectorEnv(VectorEnv):
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
+        if options is not None and "reset_mask" in options:
+            return self._reset_rows(checked_reset_mask(options["reset_mask"], self.num_envs), seed)
         super().reset(seed=seed)
         self.states = self._starts(self.num_envs, reseeded=seed is not None)
         self.steps = np.zeros(self.num_envs, dtype=np.int64)
@@ -214,48 +283,46 @@ class ClassicVectorEnv(VectorEnv):
         self._num_prev_done = 0
         return self.dynamics.observe(self.states), {}
 
-    def _validated_actions(self, actions: Any) -> np.ndarray:
-        array = np.asarray(actions)
-        if array.shape != (self.num_envs,) or array.dtype.kind not in "iu":
-            # The shape and dtype, not the array: a repr of many rows spans many lines.
-            raise ValueError(
-                f"invalid actions of shape {array.shape} and dtype {array.dtype}: expected "
-                f"an integer array of shape ({self.num_envs},) with elements of "
-                f"{self.single_action_space}"
-            )
-        row = first_invalid_row(array, self.single_action_space.n)
-        if row >= 0:
-            raise ValueError(
-                f"invalid action {int(array[row])} in row {row}: "
-                f"expected an element of {self.single_action_space}"
-            )
-        return array.astype(np.int64, copy=False)
+    def _reset_rows(
+        self, mask: np.ndarray, seed: int | None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        if self.states is None:
+            raise RuntimeError("call reset() without a reset_mask before a masked reset")
+        super().reset(seed=seed)
+        states = self.states.copy()
+        states[mask] = self._starts(int(mask.sum()), reseeded=seed is not None)
+        self.states = states
+        self.steps[mask] = 0
+        self.prev_done[mask] = False
+        self._num_prev_done = int(self.prev_done.sum())
+        return self.dynamics.observe(self.states), {}
 
     def step(
         self, actions: Any
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         if self.states is None:
             raise RuntimeError("call reset() before step()")
-        actions = self._validated_actions(actions)
-        resetting = self.prev_done
+        actions = validated_actions(
+            actions, self.single_action_space, self.num_envs, self.dynamics.clips_actions
+        )
+        ended = self.prev_done
         if self._num_prev_done:
-            # Only the live rows draw transition noise, and the rows that restart draw
-            # a start state, in the single env's order (see the module docstring).
-            live = ~resetting
-            next_states = self.states.copy()
-            rewards = np.zeros(self.num_envs)
-            terminated = np.zeros(self.num_envs, dtype=np.bool_)
-            if self._num_prev_done < self.num_envs:
-                next_states[live], rewards[live], terminated[live] = self.dynamics.transition(
-                    self.states[live], actions[live], self.np_random
-                )
-            next_states[resetting] = self._starts(self._num_prev_done, reseeded=False)
+            # The rows that ended are not simulated and draw no noise; the others draw
+            # theirs in row order, then (NEXT_STEP) the ended rows draw their start
+            # states: the single env's order (module docstring). Frozen rows (DISABLED)
+            # keep their state.
+            next_states, rewards, terminated = self.dynamics.transition(
+                self.states, actions, self.np_random, skipped=ended
+            )
+            if not self._freezes_ended_rows:
+                next_states[ended] = self._starts(self._num_prev_done, reseeded=False)
         else:
             next_states, rewards, terminated = self.dynamics.transition(
                 self.states, actions, self.np_random
             )
         truncated, self._num_prev_done = advance_clocks(
-            self.steps, self.prev_done, terminated, self.max_episode_steps
+            self.steps, self.prev_done, terminated, self.max_episode_steps,
+            self._freezes_ended_rows,
         )
         self.states = next_states
         return self.dynamics.observe(next_states), rewards, terminated, truncated, {}
@@ -280,29 +347,29 @@ class ClassicVectorEnv(VectorEnv):
 
 
 @numba.njit(cache=True)
-def first_invalid_row(actions: np.ndarray, num_actions: int) -> int:
-    """The first row whose action is outside ``range(num_actions)``, or -1 if none is."""
-    for row in range(len(actions)):
-        if actions[row] < 0 or actions[row] >= num_actions:
-            return row
-    return -1
-
-
-@numba.njit(cache=True)
 def advance_clocks(
-    steps: np.ndarray, done: np.ndarray, terminated: np.ndarray, max_episode_steps: int
+    steps: np.ndarray,
+    done: np.ndarray,
+    terminated: np.ndarray,
+    max_episode_steps: int,
+    freeze_ended: bool,
 ) -> tuple[np.ndarray, int]:
     """The episode clocks of one vector step, in place; returns ``(truncated, number done)``.
 
-    ``done`` holds on entry which rows ended at the previous step (they restart now:
-    clock 0, never truncated) and on return which rows end at this one.
+    ``done`` holds on entry which rows had ended before this step and on return which
+    rows have ended by its end. A row that had ended either restarts now (clock 0,
+    never truncated: NEXT_STEP) or, with ``freeze_ended``, stays ended with its clock
+    stopped and its flags False (DISABLED).
     """
     truncated = np.empty(len(steps), dtype=np.bool_)
     num_done = 0
     for row in range(len(steps)):
         if done[row]:
-            steps[row] = 0
             truncated[row] = False
+            if freeze_ended:
+                num_done += 1
+                continue
+            steps[row] = 0
         else:
             steps[row] += 1
             truncated[row] = steps[row] >= max_episode_steps

@@ -3,7 +3,7 @@
 
 The transition is :func:`corridor_transition`, compiled by numba (a runtime dependency
 for this, see :mod:`pb_envs.classic`); its noise ε is drawn by numpy from the env's
-generator before the call, one standard normal per row in row order.
+generator before the call, one standard normal per simulated row in row order.
 """
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ from typing import Any, ClassVar
 import numba
 import numpy as np
 from gymnasium import spaces
+from gymnasium.vector import AutoresetMode
 
 from pb_envs.classic import BatchedDynamics, ClassicEnv, ClassicVectorEnv
 
@@ -21,6 +22,8 @@ STEP_SIZE = 0.2
 NOISE_SCALE = 0.2
 START_LOW, START_HIGH = 4.0, 6.0
 OBSERVATION_LOW, OBSERVATION_HIGH = -1.0, 11.0
+# The authors' horizon: the registration's max_episode_steps and the vector env's default.
+HORIZON = 200
 
 
 class CorridorWorldDynamics(BatchedDynamics):
@@ -36,9 +39,14 @@ class CorridorWorldDynamics(BatchedDynamics):
         return rng.uniform(START_LOW, START_HIGH, size=(n, 1))
 
     def transition(
-        self, states: np.ndarray, actions: np.ndarray, rng: np.random.Generator
+        self,
+        states: np.ndarray,
+        actions: np.ndarray,
+        rng: np.random.Generator,
+        skipped: np.ndarray | None = None,
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        return corridor_transition(states, actions, rng.standard_normal(len(actions)))
+        simulated = len(actions) if skipped is None else len(actions) - np.count_nonzero(skipped)
+        return corridor_transition(states, actions, rng.standard_normal(simulated), skipped)
 
     def observe(self, states: np.ndarray) -> np.ndarray:
         # minimum(maximum(...)) is np.clip without its Python-level overhead: the same values.
@@ -62,16 +70,24 @@ class CorridorWorldDynamics(BatchedDynamics):
 
 @numba.njit(cache=True)
 def corridor_transition(
-    states: np.ndarray, actions: np.ndarray, noise: np.ndarray
+    states: np.ndarray, actions: np.ndarray, noise: np.ndarray, skipped: np.ndarray | None
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """One step of every row, given its standard normal draw ε: the transition, exit
-    test and reward of :class:`CorridorWorldEnv`'s docstring."""
+    """One step of every row not ``skipped``, the k-th of them taking the standard normal
+    draw ε = ``noise[k]``: the transition, exit test and reward of
+    :class:`CorridorWorldEnv`'s docstring (a skipped row: :meth:`BatchedDynamics.transition`)."""
     next_states = np.empty_like(states)
     rewards = np.empty(len(states))
     terminated = np.empty(len(states), dtype=np.bool_)
+    draw = 0
     for row in range(len(states)):
+        if skipped is not None and skipped[row]:
+            next_states[row] = states[row]
+            rewards[row] = 0.0
+            terminated[row] = False
+            continue
         direction = 2.0 * actions[row] - 1.0
-        position = states[row, 0] + STEP_SIZE * direction + NOISE_SCALE * noise[row]
+        position = states[row, 0] + STEP_SIZE * direction + NOISE_SCALE * noise[draw]
+        draw += 1
         next_states[row, 0] = position
         terminated[row] = position <= 0.0 or position >= CORRIDOR_LENGTH
         rewards[row] = 0.0 if terminated[row] else -1.0
@@ -107,12 +123,25 @@ class CorridorWorldEnv(ClassicEnv):
     -1 for every step that does not end the episode, 0 on the step that exits.
 
     ## Episode end
-    Terminated when x' <= 0 or x' >= 10; truncated after 200 steps (``max_episode_steps``
-    of the registration).
+    Terminated when x' <= 0 or x' >= 10; truncated after ``HORIZON`` = 200 steps
+    (``max_episode_steps`` of the registration).
+
+    Scored by steps to goal: ``metadata["episode_scoring"]`` is
+    :data:`pb_core.scoring.STEPS_TO_GOAL`. Every termination is an exit, the goal;
+    an episode scores its number of steps, the horizon if it was truncated first
+    (lower is better).
 
     ## Differences from other versions
     Gymnasium has no Corridor World. The NPPG paper's corridor is the same task; this is
     the authors' coding of it (their noise, start range and rewards).
+
+    ## Vector env
+    ``gymnasium.make_vec(id, num_envs)`` returns the native :class:`CorridorWorldVectorEnv`:
+    every row follows these equations and, with the same seed, ``num_envs=1``
+    reproduces this env. Its ``autoreset_mode`` is ``AutoresetMode.NEXT_STEP`` (the
+    default) or ``AutoresetMode.DISABLED`` (an ended row freezes until
+    ``reset(options={"reset_mask": mask})`` restarts it), as
+    :class:`pb_envs.classic.ClassicVectorEnv` documents.
 
     ## Version history
     - v0: first version, the authors' semantics.
@@ -132,11 +161,12 @@ class CorridorWorldVectorEnv(ClassicVectorEnv):
     def __init__(
         self,
         num_envs: int = 1,
-        max_episode_steps: int = 200,
+        max_episode_steps: int = HORIZON,
         render_mode: str | None = None,
         fixed_start: bool = False,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
     ):
         super().__init__(
             CorridorWorldDynamics(), num_envs, max_episode_steps,
-            render_mode=render_mode, fixed_start=fixed_start,
+            render_mode=render_mode, fixed_start=fixed_start, autoreset_mode=autoreset_mode,
         )

@@ -14,6 +14,7 @@ from typing import Any, ClassVar
 import numba
 import numpy as np
 from gymnasium import spaces
+from gymnasium.vector import AutoresetMode
 
 from pb_envs.classic import BatchedDynamics, ClassicEnv, ClassicVectorEnv
 
@@ -23,6 +24,8 @@ GOAL_POSITION = 0.5
 FORCE, GRAVITY = 0.001, 0.0025
 START_LOW = np.array([-0.75, -0.025])
 START_HIGH = np.array([-0.25, 0.025])
+# The authors' horizon: the registration's max_episode_steps and the vector env's default.
+HORIZON = 2000
 
 
 class MountainCarDynamics(BatchedDynamics):
@@ -38,9 +41,13 @@ class MountainCarDynamics(BatchedDynamics):
         return rng.uniform(START_LOW, START_HIGH, size=(n, 2))
 
     def transition(
-        self, states: np.ndarray, actions: np.ndarray, rng: np.random.Generator
+        self,
+        states: np.ndarray,
+        actions: np.ndarray,
+        rng: np.random.Generator,
+        skipped: np.ndarray | None = None,
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        return mountain_car_transition(states, actions)
+        return mountain_car_transition(states, actions, skipped)
 
     def draw(self, surface: Any, state: np.ndarray) -> None:
         from pb_envs.rendering import import_pygame
@@ -81,9 +88,10 @@ def _height(x: np.ndarray | float) -> np.ndarray | float:
 
 @numba.njit(cache=True)
 def mountain_car_transition(
-    states: np.ndarray, actions: np.ndarray
+    states: np.ndarray, actions: np.ndarray, skipped: np.ndarray | None
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """One step of every row: the transition of :class:`MountainCarEnv`'s docstring.
+    """One step of every row not ``skipped``: the transition of :class:`MountainCarEnv`'s
+    docstring (a skipped row: :meth:`BatchedDynamics.transition`).
 
     In the operation order of Gymnasium's ``MountainCarEnv.step``, so that the two
     agree bit for bit.
@@ -92,6 +100,11 @@ def mountain_car_transition(
     rewards = np.empty(len(states))
     terminated = np.empty(len(states), dtype=np.bool_)
     for row in range(len(states)):
+        if skipped is not None and skipped[row]:
+            next_states[row] = states[row]
+            rewards[row] = 0.0
+            terminated[row] = False
+            continue
         position, velocity = states[row, 0], states[row, 1]
         velocity = velocity + (actions[row] - 1) * FORCE + np.cos(3 * position) * (-GRAVITY)
         velocity = min(max(velocity, -MAX_SPEED), MAX_SPEED)
@@ -136,14 +149,27 @@ class MountainCarEnv(ClassicEnv):
     -1 for every step, +1 on the step that reaches the goal.
 
     ## Episode end
-    Terminated when x' >= 0.5; truncated after 2000 steps (``max_episode_steps`` of the
-    registration).
+    Terminated when x' >= 0.5; truncated after ``HORIZON`` = 2000 steps
+    (``max_episode_steps`` of the registration).
+
+    Scored by steps to goal: ``metadata["episode_scoring"]`` is
+    :data:`pb_core.scoring.STEPS_TO_GOAL`. Every termination is reaching the flag, the goal;
+    an episode scores its number of steps, the horizon if it was truncated first
+    (lower is better).
 
     ## Differences from Gymnasium's ``MountainCar-v0``
     Same equations and constants (force 0.001, gravity 0.0025), so a test compares the
     two step by step. Different: the start distribution (Gymnasium: x0 ~ U(-0.6, -0.4),
     v0 = 0), the goal (Gymnasium also asks v >= 0, we do not), the goal reward (+1, not
     -1), the horizon (2000, not 200) and the observation dtype (float64, not float32).
+
+    ## Vector env
+    ``gymnasium.make_vec(id, num_envs)`` returns the native :class:`MountainCarVectorEnv`:
+    every row follows these equations and, with the same seed, ``num_envs=1``
+    reproduces this env. Its ``autoreset_mode`` is ``AutoresetMode.NEXT_STEP`` (the
+    default) or ``AutoresetMode.DISABLED`` (an ended row freezes until
+    ``reset(options={"reset_mask": mask})`` restarts it), as
+    :class:`pb_envs.classic.ClassicVectorEnv` documents.
 
     ## Version history
     - v0: first version, the authors' semantics.
@@ -163,11 +189,12 @@ class MountainCarVectorEnv(ClassicVectorEnv):
     def __init__(
         self,
         num_envs: int = 1,
-        max_episode_steps: int = 2000,
+        max_episode_steps: int = HORIZON,
         render_mode: str | None = None,
         fixed_start: bool = False,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
     ):
         super().__init__(
             MountainCarDynamics(), num_envs, max_episode_steps,
-            render_mode=render_mode, fixed_start=fixed_start,
+            render_mode=render_mode, fixed_start=fixed_start, autoreset_mode=autoreset_mode,
         )

@@ -13,11 +13,13 @@ from typing import Any
 
 import numpy as np
 
+from pb_core.checks import check_choice
+
 
 def check_render_mode(render_mode: object, modes: list[str]) -> None:
     """The one-line error for a render mode an env does not offer."""
-    if render_mode is not None and render_mode not in modes:
-        raise ValueError(f"invalid render_mode {render_mode!r}: expected one of {modes} or None")
+    if render_mode is not None:
+        check_choice("render_mode", render_mode, modes, more=" or None")
 
 
 def import_pygame() -> Any:

@@ -34,7 +34,7 @@ def test_unknown_learner_names_are_clear_errors():
         ("reinforce", {"n_trajectories": 2.5}, "invalid n_trajectories 2.5"),
         ("sarsa", {"trace_decay": 1.1}, "invalid trace_decay 1.1"),
         ("sarsa", {"order": -1}, "invalid order -1"),
-        ("sarsa", {"initial_step_size": 0}, "invalid initial_step_size 0"),
+        ("sarsa", {"step_size": 0}, "invalid step_size 0"),
         ("lspi", {"ridge": -1e-3}, "invalid ridge -0.001"),
         ("lspi", {"max_policy_iterations": 0}, "invalid max_policy_iterations 0"),
         ("lspi", {"discount": 2}, "invalid discount 2"),
@@ -48,12 +48,12 @@ def test_bad_hyperparameters_are_clear_errors(name, params, message):
 @pytest.mark.parametrize("name", BASELINES)
 def test_bad_seeds_envs_and_unlearned_policies_are_clear_errors(name):
     learner = agents.make(name, n_trajectories=2)
-    with pytest.raises(TypeError, match="invalid seed '1'"):
+    with pytest.raises(ValueError, match="invalid seed '1'"):
         learner.learn("CorridorWorld-PB-v0", 1, seed="1")
     with pytest.raises(ValueError, match="unknown env id 'Pong-v5'"):
         learner.learn("Pong-v5", 1, seed=0)
     with pytest.raises(RuntimeError, match="no policy yet"):
-        learner.action_probabilities(np.zeros((1, 1)))
+        learner.behaviour_probabilities(np.zeros((1, 1)))
 
 
 @pytest.mark.parametrize("name", BASELINES)
@@ -66,9 +66,13 @@ def test_save_and_load_round_trip_exactly_through_agents_load(name, tmp_path):
     loaded = agents.load(tmp_path / f"{name}.json")
     assert type(loaded) is type(learner) and loaded.get_params() == learner.get_params()
     states = np.linspace(-1.0, 11.0, 97)[:, None]
-    assert np.array_equal(loaded.action_probabilities(states), learner.action_probabilities(states))
-    assert np.array_equal(loaded.greedy_actions(states), learner.greedy_actions(states))
-    assert np.allclose(learner.action_probabilities(states).sum(axis=1), 1.0, atol=1e-12)
+    assert np.array_equal(
+        loaded.behaviour_probabilities(states), learner.behaviour_probabilities(states)
+    )
+    assert np.array_equal(
+        loaded.act(states, deterministic=True), learner.act(states, deterministic=True)
+    )
+    assert np.allclose(learner.behaviour_probabilities(states).sum(axis=1), 1.0, atol=1e-12)
 
 
 def test_nppg_named_configurations_are_the_papers():

@@ -5,7 +5,7 @@ import pytest
 
 import pb_envs  # noqa: F401  (registers the env ids)
 from agents.lspi import LSPI, _SampleSet, lstdq, transitions
-from agents.sampling import Trajectory
+from pb_core.trajectory import Trajectory
 
 N_STATES = 4  # states 0..3 of the chain; moving right from 3 exits (terminal)
 
@@ -58,7 +58,8 @@ def test_transitions_end_at_the_goal_and_drop_the_truncated_last_step():
     def trajectory(n, reached):
         return Trajectory(
             states=np.arange(n, dtype=np.float64)[:, None], actions=np.arange(n) % 2,
-            behaviour_probs=np.ones(n), rewards=-np.ones(n), reached_goal=reached, horizon=5,
+            behaviour_probs=np.ones(n), rewards=-np.ones(n), terminated=reached,
+            truncated=not reached, goal_reached=reached, horizon=5,
         )
 
     columns = transitions([trajectory(3, True), trajectory(5, False)])
@@ -87,7 +88,9 @@ def test_lspi_learns_corridor_and_mountain_car(tmp_path):
     car.save(tmp_path / "lspi.json")
     loaded = LSPI.load(tmp_path / "lspi.json")
     states = np.random.default_rng(0).uniform([-1.2, -0.07], [0.6, 0.07], size=(100, 2))
-    assert np.array_equal(loaded.action_probabilities(states), car.action_probabilities(states))
+    assert np.array_equal(
+        loaded.behaviour_probabilities(states), car.behaviour_probabilities(states)
+    )
     assert loaded.policy_iterations == car.policy_iterations
 
 

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 import pb_envs  # noqa: F401  (registers the env ids)
-from agents.nppg import NPPG, GibbsFamily, nppg_examples, reward_to_go
-from agents.sampling import Trajectory
+from agents.nppg import NPPG, nppg_examples, reward_to_go
+from agents.policies import GibbsFamily
+from pb_core.trajectory import Trajectory
 
 
 def _trajectory(rewards, actions, preferences, horizon, reached):
@@ -15,7 +16,8 @@ def _trajectory(rewards, actions, preferences, horizon, reached):
     return Trajectory(
         states=np.arange(n, dtype=np.float64)[:, None], actions=np.array(actions),
         behaviour_probs=np.full(n, 0.5), rewards=np.array(rewards, dtype=np.float64),
-        reached_goal=reached, horizon=horizon, preferences=np.array(preferences),
+        terminated=reached, truncated=not reached, goal_reached=reached, horizon=horizon,
+        preferences=np.array(preferences),
     )
 
 
@@ -25,7 +27,7 @@ def test_labels_on_a_hand_made_batch_equal_the_formula():
     long = _trajectory([-1, -1, -1, -1], [0, 1, 1, 0],
                        [[0, 0], [0, 0], [0, log3], [log3, 0]], horizon=4, reached=False)
     short = _trajectory([1], [1], [[0, log3]], horizon=4, reached=True)
-    states, actions, labels = nppg_examples([long, short], 0.5, GibbsFamily())
+    states, actions, labels = nppg_examples([long, short], 0.5, GibbsFamily(0.0))
     assert states[:, 0].tolist() == [2, 3, 0]
     assert actions.tolist() == [1, 0, 1]
     # Q̂ = reward-to-go: -2 and -1 at steps 2 and 3; +1 for the one-step trajectory.
@@ -74,5 +76,7 @@ def test_nppg_learns_corridor_and_mountain_car(tmp_path):
     car.save(tmp_path / "nppg.json")
     loaded = NPPG.load(tmp_path / "nppg.json")
     states = np.random.default_rng(0).uniform([-1.2, -0.07], [0.6, 0.07], size=(100, 2))
-    assert np.array_equal(loaded.action_probabilities(states), car.action_probabilities(states))
+    assert np.array_equal(
+        loaded.behaviour_probabilities(states), car.behaviour_probabilities(states)
+    )
     assert loaded.potential.n_trees == 8

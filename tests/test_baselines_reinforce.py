@@ -37,7 +37,7 @@ class TwoArmedBandit(gym.vector.VectorEnv):
 def test_reinforce_converges_to_the_better_arm_of_a_bandit():
     learner = TabularReinforce(step_size=1.0, n_trajectories=20, bins=1)
     history = learner.learn(TwoArmedBandit(20), 300, seed=0)
-    assert learner.action_probabilities(np.zeros((1, 1)))[0, 1] > 0.95
+    assert learner.behaviour_probabilities(np.zeros((1, 1)))[0, 1] > 0.95
     assert np.mean([r.mean_return for r in history[-20:]]) > 0.4  # the better arm pays 0.5
 
 
@@ -86,4 +86,6 @@ def test_reinforce_learns_corridor_and_mountain_car(tmp_path):
     car.save(tmp_path / "reinforce.json")
     loaded = TabularReinforce.load(tmp_path / "reinforce.json")
     states = np.random.default_rng(0).uniform([-1.2, -0.07], [0.6, 0.07], size=(100, 2))
-    assert np.array_equal(loaded.action_probabilities(states), car.action_probabilities(states))
+    assert np.array_equal(
+        loaded.behaviour_probabilities(states), car.behaviour_probabilities(states)
+    )

@@ -5,7 +5,7 @@ import pytest
 
 import pb_envs  # noqa: F401  (registers the env ids)
 from agents.fourier import FourierBasis
-from agents.linear_q import epsilon_greedy
+from agents.policies import EpsilonGreedyFamily
 from agents.sarsa import SarsaLambda, sarsa_lambda_update
 
 
@@ -21,7 +21,7 @@ def test_alpha_bounds_never_increase_alpha_nor_flip_the_td_error():
     scales = basis.learning_rate_scales()
     weights = rng.normal(size=(3, basis.n_features))
     traces = np.zeros_like(weights)
-    step_size, bounded = 1.0, 0
+    alpha, bounded = 1.0, 0
     for _ in range(500):
         state = rng.uniform(basis.low, basis.high)
         action, next_action = rng.integers(0, 3, size=2)
@@ -34,12 +34,12 @@ def test_alpha_bounds_never_increase_alpha_nor_flip_the_td_error():
         before = _td_error(weights, features, action, reward, next_features, next_action, 1.0)
         new_step, delta = sarsa_lambda_update(
             weights, traces, scales, features, action, reward, next_features, next_action,
-            1.0, step_size,
+            1.0, alpha,
         )
         after = _td_error(weights, features, action, reward, next_features, next_action, 1.0)
         assert delta == pytest.approx(before, abs=1e-12)
-        assert new_step <= step_size
-        bounded += new_step < step_size
+        assert new_step <= alpha
+        bounded += new_step < alpha
         # The update moves δ to δ(1 + αx); the bound keeps 1 + αx >= 0: no sign change.
         scaled = traces * scales
         x = -(scaled[action] @ features)
@@ -47,11 +47,11 @@ def test_alpha_bounds_never_increase_alpha_nor_flip_the_td_error():
             x += scaled[next_action] @ next_features
         assert after == pytest.approx(before * (1.0 + new_step * x), abs=1e-9)
         assert before * after >= -1e-9 * max(1.0, before**2)
-        step_size = new_step
+        alpha = new_step
         if terminal:
             traces[:] = 0.0
     assert bounded > 0  # the bound did bind: the test exercised it
-    assert step_size < 0.1
+    assert alpha < 0.1
 
 
 def test_alpha_is_left_alone_when_x_is_not_negative():
@@ -66,7 +66,8 @@ def test_alpha_is_left_alone_when_x_is_not_negative():
 
 
 def test_epsilon_greedy_splits_ties_and_sums_to_one():
-    probabilities = epsilon_greedy(np.array([[0.0, 0.0, -1.0], [2.0, 1.0, 0.0]]), 0.3)
+    values = np.array([[0.0, 0.0, -1.0], [2.0, 1.0, 0.0]])
+    probabilities = EpsilonGreedyFamily(0.3).distribution(values)
     assert np.allclose(probabilities, [[0.45, 0.45, 0.1], [0.8, 0.1, 0.1]], atol=1e-15)
 
 
@@ -91,9 +92,13 @@ def test_sarsa_learns_corridor_and_mountain_car(tmp_path):
     car.save(tmp_path / "sarsa.json")
     loaded = SarsaLambda.load(tmp_path / "sarsa.json")
     states = np.random.default_rng(0).uniform([-1.2, -0.07], [0.6, 0.07], size=(100, 2))
-    assert np.array_equal(loaded.action_probabilities(states), car.action_probabilities(states))
-    assert np.array_equal(loaded.greedy_actions(states), car.greedy_actions(states))
-    assert loaded.step_size == car.step_size < 1.0
+    assert np.array_equal(
+        loaded.behaviour_probabilities(states), car.behaviour_probabilities(states)
+    )
+    assert np.array_equal(
+        loaded.act(states, deterministic=True), car.act(states, deterministic=True)
+    )
+    assert loaded.alpha == car.alpha < 1.0
 
 
 def test_same_seed_same_run():

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import sys
 import warnings
 
 import gymnasium as gym
@@ -13,9 +14,11 @@ from gymnasium.utils.env_checker import check_env
 from gymnasium.vector import AutoresetMode
 
 import pb_envs
+from pb_core.scoring import HOVERING_STEPS, STEPS_TO_GOAL, scoring_of
 from pb_envs.acrobot import AcrobotEnv, AcrobotVectorEnv
+from pb_envs.classic import ClassicEnv, ClassicVectorEnv
 from pb_envs.corridor_world import CorridorWorldEnv, CorridorWorldVectorEnv
-from pb_envs.mountain_car import MountainCarEnv, MountainCarVectorEnv
+from pb_envs.mountain_car import MountainCarDynamics, MountainCarEnv, MountainCarVectorEnv
 
 CLASSES = {
     "CorridorWorld-PB-v0": (CorridorWorldEnv, CorridorWorldVectorEnv, 200),
@@ -54,6 +57,29 @@ def test_registration_and_native_vector_env(env_id):
     assert vector.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
     assert vector.single_observation_space == env.observation_space
     assert vector.single_action_space == env.action_space
+    # One horizon per domain: its module's HORIZON, registered and the vector default.
+    assert horizon == sys.modules[single_class.__module__].HORIZON
+    assert pb_envs.CLASSIC_ENVS[env_id][2] == horizon
+    assert vector_class(num_envs=2).max_episode_steps == horizon
+
+
+@pytest.mark.parametrize("env_id", pb_envs.CLASSIC_ENV_IDS)
+def test_episodes_are_scored_in_steps_to_goal(env_id):
+    assert scoring_of(gym.make(env_id)) == STEPS_TO_GOAL
+    assert scoring_of(gym.make_vec(env_id, 3)) == STEPS_TO_GOAL
+    assert scoring_of(gym.make_vec(env_id, 3, autoreset_mode="Disabled")) == STEPS_TO_GOAL
+
+
+def test_both_envs_declare_the_scoring_of_their_dynamics():
+    class HoveringCar(MountainCarDynamics):
+        episode_scoring = HOVERING_STEPS
+
+    assert scoring_of(ClassicEnv(HoveringCar())) == HOVERING_STEPS
+    assert scoring_of(ClassicVectorEnv(HoveringCar(), 2, 10)) == HOVERING_STEPS
+    # Each instance carries its own metadata: the classes' are untouched.
+    assert "episode_scoring" not in ClassicEnv.metadata
+    assert "episode_scoring" not in ClassicVectorEnv.metadata
+    assert scoring_of(gym.make("MountainCar-PB-v0")) == STEPS_TO_GOAL
 
 
 def test_mountain_car_matches_gymnasium_for_1000_steps():

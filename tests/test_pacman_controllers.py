@@ -1,17 +1,21 @@
 """The reference Ms. Pac-Man controllers, and the engine's scores against the simulator's."""
 
+import gymnasium as gym
 import numpy as np
 import pytest
 
+import pb_envs  # noqa: F401  (registers PacMan-PB-v0)
 from pb_envs.pacman.controllers import (
+    CONTROLLERS,
     GreedyPillController,
     RandomController,
     RandomNoReverseController,
     StarterController,
     play_games,
 )
-from pb_envs.pacman.engine import GameState
+from pb_envs.pacman.env import PacManVectorEnv
 from pb_envs.pacman.maze import DOWN, LEFT, NEUTRAL, RIGHT, UP, maze
+from pb_envs.pacman.state import GameState
 
 
 def node(x: int, y: int) -> int:
@@ -26,7 +30,8 @@ def test_greedy_heads_for_the_nearest_pill():
     s.pills[0, maze().pill_at[node(4, 4)]] = True
     # Game 1: at the start, the only pill on tile (21, 26): the path starts RIGHT.
     s.pills[1, maze().pill_at[node(84, 104)]] = True
-    np.testing.assert_array_equal(GreedyPillController().act(s), [LEFT, RIGHT])
+    greedy = GreedyPillController(PacManVectorEnv(2))
+    np.testing.assert_array_equal(greedy.moves(s), [LEFT, RIGHT])
 
 
 def test_starter_flees_a_close_ghost_and_chases_an_edible_one():
@@ -36,19 +41,57 @@ def test_starter_flees_a_close_ghost_and_chases_an_edible_one():
     s.ghosts[:, 0] = node(12, 4)  # 8 units to her left
     s.edible[1, 0] = 100
     s.ghosts[2, 0] = node(100, 116)  # far away: eat pills
-    moves = StarterController().act(s)
+    env = PacManVectorEnv(3)
+    moves = StarterController(env).moves(s)
     assert moves[0] == RIGHT  # flee the ghost: away from it along row 1
     assert moves[1] == LEFT  # chase the edible one
-    assert moves[2] == GreedyPillController().act(s.take([2]))[0]
+    assert moves[2] == GreedyPillController(env).moves(s.take([2]))[0]
 
 
 def test_random_controllers_are_seeded_and_legal():
     s = GameState(500)
-    moves = RandomController(np.random.default_rng(0)).act(s)
+    env = PacManVectorEnv(500)
+    moves = RandomController(env, seed=0).moves(s)
     assert set(moves.tolist()) == {UP, RIGHT, DOWN, LEFT, NEUTRAL}
-    np.testing.assert_array_equal(moves, RandomController(np.random.default_rng(0)).act(s))
+    np.testing.assert_array_equal(moves, RandomController(env, seed=0).moves(s))
+    assert not np.array_equal(moves, RandomController(env, seed=1).moves(s))
     # At the start she faces LEFT in a corridor: without reversing, LEFT is all that is left.
-    assert (RandomNoReverseController(np.random.default_rng(0)).act(s) == LEFT).all()
+    assert (RandomNoReverseController(env, seed=0).moves(s) == LEFT).all()
+
+
+def test_every_controller_acts_on_the_env_it_was_built_for():
+    """``act`` reads the game of the env (under gym.make's wrappers too), one move per
+    row of the observation batch, and agrees with ``moves`` on that game."""
+    assert list(CONTROLLERS) == ["random", "random-no-reverse", "greedy", "starter"]
+    single = gym.make("PacMan-PB-v0")
+    vector = gym.make_vec("PacMan-PB-v0", num_envs=4)
+    for name, controller_class in CONTROLLERS.items():
+        obs, _ = single.reset(seed=3)
+        one = controller_class(single, seed=7)
+        for _ in range(50):
+            action = one.act(obs[None])
+            assert action.shape == (1,) and single.action_space.contains(int(action[0]))
+            obs, *_ = single.step(int(action[0]))
+        obs, _ = vector.reset(seed=3)
+        batch, twin = controller_class(vector, seed=7), controller_class(vector, seed=7)
+        for _ in range(50):
+            actions = batch.act(obs, deterministic=True)
+            assert actions.shape == (4,) and vector.action_space.contains(actions), name
+            np.testing.assert_array_equal(actions, twin.moves(vector.unwrapped.game))
+            obs, *_ = vector.step(actions)
+
+
+def test_controller_misuse_is_a_clear_error():
+    with pytest.raises(ValueError, match=r"^invalid env .*: expected a Ms\. Pac-Man env"):
+        GreedyPillController(gym.make("CartPole-v1"))
+    env = gym.make("PacMan-PB-v0")
+    greedy = GreedyPillController(env)
+    with pytest.raises(RuntimeError, match=r"^call reset\(\) on the env before act\(\)"):
+        greedy.act(np.zeros((1, 25), dtype=np.float32))
+    obs, _ = env.reset(seed=0)
+    message = r"^invalid observations of 25 rows: expected a batch of the env's 1 games$"
+    with pytest.raises(ValueError, match=message):
+        greedy.act(obs)  # one observation, not a batch of one
 
 
 @pytest.mark.slow
@@ -56,12 +99,13 @@ def test_reference_scores_match_the_simulator():
     """1,000 games each, as the spec's table: about 500 for random moves, about 2,750
     and about 85% cleared for the greedy pill eater. The bounds are 5 standard errors
     around those figures (sd about 200 and 450) and 5 points of clearing share."""
+    env = PacManVectorEnv(1000)
     random_scores = play_games(
-        RandomController(np.random.default_rng(10)), 1000, np.random.default_rng(11)
+        RandomController(env, seed=10), 1000, np.random.default_rng(11)
     ).score
     assert abs(random_scores.mean() - 500) < 5 * 200 / np.sqrt(1000)
-    greedy = play_games(GreedyPillController(), 1000, np.random.default_rng(12))
+    greedy = play_games(GreedyPillController(env), 1000, np.random.default_rng(12))
     assert abs(greedy.score.mean() - 2750) < 5 * 450 / np.sqrt(1000)
     assert abs(np.mean(greedy.pills_left == 0) - 0.85) < 0.05
-    starter = play_games(StarterController(), 300, np.random.default_rng(13))
+    starter = play_games(StarterController(env), 300, np.random.default_rng(13))
     assert starter.score.mean() > greedy.score.mean() + 1000

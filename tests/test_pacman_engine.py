@@ -3,14 +3,10 @@
 import numpy as np
 import pytest
 
-from pb_envs.pacman.engine import (
-    EDIBLE_TIME,
-    INITIAL_LAIR_TIMES,
-    GameState,
-    advance,
-)
+from pb_envs.pacman.engine import advance
 from pb_envs.pacman.ghosts import random_ghosts
 from pb_envs.pacman.maze import DOWN, LEFT, NEUTRAL, RIGHT, UP, maze
+from pb_envs.pacman.state import EDIBLE_TIME, INITIAL_LAIR_TIMES, GameState
 
 QUIET = 0.5  # a uniform draw that triggers no global reversal
 
@@ -302,3 +298,19 @@ def test_batched_rows_are_independent_of_the_batch(n):
         advance(batch, actions[t], draws[t], random_ghosts)
         for name in GameState.FIELDS:
             np.testing.assert_array_equal(getattr(alone, name)[0], getattr(batch, name)[0])
+
+
+def test_copy_is_independent_of_the_original():
+    s = GameState(3)
+    for _ in range(60):
+        advance(s, np.full(3, LEFT), np.full((3, 9), QUIET), random_ghosts)
+    before = {name: getattr(s, name).copy() for name in GameState.FIELDS}
+    twin = s.copy()
+    for name in GameState.FIELDS:
+        assert not np.shares_memory(getattr(twin, name), getattr(s, name)), name
+    advance(twin, np.full(3, RIGHT), np.full((3, 9), QUIET), random_ghosts)
+    twin.pills[:] = False
+    twin.ghosts[:] = 0
+    for name in GameState.FIELDS:
+        np.testing.assert_array_equal(getattr(s, name), before[name])
+    assert (twin.level_tick == 61).all() and (s.level_tick == 60).all()

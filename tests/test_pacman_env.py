@@ -8,10 +8,12 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import pb_envs  # noqa: F401  (registers PacMan-PB-v0)
-from pb_envs.pacman.engine import LEVEL_TICKS
+from pb_core.scoring import GAME_SCORE, scoring_of
+from pb_envs.pacman.controllers import GreedyPillController
 from pb_envs.pacman.env import PacManEnv, PacManVectorEnv
 from pb_envs.pacman.maze import LEFT, NEUTRAL, RIGHT, TILE_MAP, maze
 from pb_envs.pacman.observations import N_FEATURES
+from pb_envs.pacman.state import LEVEL_TICKS
 
 
 def rollout(env, seed, actions):
@@ -230,7 +232,7 @@ def test_bad_input_is_a_clear_error_and_changes_nothing():
     ):
         PacManEnv(ghosts="smart")
     with raises_exactly(
-        "invalid render_mode 'ascii': expected one of ['human', 'rgb_array'] or None"
+        "invalid render_mode 'ascii': expected one of 'human', 'rgb_array' or None"
     ):
         PacManEnv(render_mode="ascii")
     vector = PacManVectorEnv(2)
@@ -285,3 +287,64 @@ def test_bad_user_ghost_moves_are_a_clear_error():
     with pytest.raises(ValueError, match=r"^invalid ghost moves \[\[7, 7, 7, 7\]\] from "):
         for _ in range(41):
             env.step(NEUTRAL)
+
+
+def test_episodes_are_scored_by_the_game_score():
+    assert scoring_of(gym.make("PacMan-PB-v0")) is GAME_SCORE
+    assert scoring_of(gym.make_vec("PacMan-PB-v0", num_envs=2)) is GAME_SCORE
+    assert GAME_SCORE.metric == "score" and GAME_SCORE.goal == "info"
+
+
+def test_a_cleared_level_reaches_the_goal_and_a_game_over_does_not():
+    """The greedy pill eater clears the level of seed 0 (1,199 steps, 2,400 points)."""
+    env = gym.make("PacMan-PB-v0")
+    greedy = GreedyPillController(env)
+    obs, _ = env.reset(seed=0)
+    reached = []
+    terminated = truncated = False
+    while not (terminated or truncated):
+        obs, _, terminated, truncated, info = env.step(int(greedy.act(obs[None])[0]))
+        reached.append(info["goal_reached"])
+    assert terminated and not truncated and info["pills_left"] == 0 and info["score"] == 2400
+    assert len(reached) == 1199 and reached[-1] is True and not any(reached[:-1])
+    assert all(type(flag) is bool for flag in reached)
+    m = maze()
+    env.reset(seed=0)
+    s = env.unwrapped.game
+    s.lives[0] = 1
+    s.lair[0, 0], s.ghosts[0, 0], s.ghost_dirs[0, 0] = 0, m.neighbour[m.pacman_start, LEFT], RIGHT
+    _, _, terminated, truncated, info = env.step(LEFT)
+    assert terminated and not truncated and info["lives"] == 0 and info["pills_left"] > 0
+    assert info["goal_reached"] is False
+
+
+def test_vector_goal_reached_marks_the_rows_that_cleared_the_level():
+    """Eight greedy games of seed 0: row 0 ends in a game over, the others clear."""
+    vector = gym.make_vec("PacMan-PB-v0", num_envs=8, autoreset_mode="Disabled")
+    greedy = GreedyPillController(vector)
+    obs, _ = vector.reset(seed=0)
+    ended, reached = np.zeros(8, dtype=bool), np.zeros(8, dtype=bool)
+    while not ended.all():
+        obs, _, terminated, truncated, info = vector.step(greedy.act(obs))
+        goal = info["goal_reached"]
+        assert goal.dtype == np.bool_ and info["_goal_reached"].all()
+        np.testing.assert_array_equal(goal, terminated & (info["pills_left"] == 0))
+        reached |= goal
+        ended |= terminated | truncated
+    assert reached.tolist() == [False] + [True] * 7
+    assert info["lives"][0] == 0 and info["pills_left"][0] > 0
+    np.testing.assert_array_equal(GAME_SCORE.goal_reached(terminated, info), goal)
+
+
+def test_vector_goal_reached_with_next_step_autoreset():
+    m = maze()
+    vector = PacManVectorEnv(3)
+    vector.reset(seed=0)
+    vector.game.pills[1, :-1] = False
+    vector.game.pills[1, 0] = True
+    vector.game.pills_left[1] = 1
+    vector.game.pacman[1] = m.neighbour[m.pill_nodes[0], RIGHT]
+    *_, info = vector.step(np.array([LEFT, LEFT, LEFT]))
+    assert info["goal_reached"].tolist() == [False, True, False]
+    *_, info = vector.step(np.array([LEFT, LEFT, LEFT]))  # row 1 restarts: no goal
+    assert info["goal_reached"].tolist() == [False, False, False]

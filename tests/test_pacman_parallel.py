@@ -6,6 +6,7 @@ from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test, ren
 from pettingzoo.utils import parallel_to_aec
 
 from pb_envs import pacman_parallel_v0
+from pb_envs.pacman import parallel
 from pb_envs.pacman.env import PacManEnv
 from pb_envs.pacman.maze import LEFT, NEUTRAL, RIGHT, UP, maze
 from pb_envs.pacman_parallel_v0 import GHOSTS, PACMAN
@@ -103,3 +104,12 @@ def test_bad_actions_are_clear_errors():
     with pytest.raises(ValueError, match=r"^invalid max_cycles 0: expected an int >= 1$"):
         pacman_parallel_v0.parallel_env(max_cycles=0)
     assert par.game.level_tick[0] == 0
+
+
+def test_the_versioned_module_re_exports_the_env():
+    for name in pacman_parallel_v0.__all__:
+        assert getattr(pacman_parallel_v0, name) is getattr(parallel, name), name
+    assert {"parallel_env", "env", "PacManParallelEnv", "deciding_next"} <= set(
+        pacman_parallel_v0.__all__
+    )
+    assert isinstance(pacman_parallel_v0.parallel_env(), parallel.PacManParallelEnv)

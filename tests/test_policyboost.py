@@ -2,7 +2,6 @@
 
 import math
 
-import gymnasium as gym
 import numpy as np
 import pytest
 
@@ -11,7 +10,7 @@ import pb_envs  # noqa: F401  (registers the env ids)
 from agents.policyboost import PolicyBoost, centralised_labels, ranking_labels
 from agents.pools import BestPool, ReservoirPool
 from agents.potential import TreePotential
-from agents.sampling import Trajectory, sample_trajectories
+from pb_core.trajectory import Trajectory
 
 
 def test_centralised_labels_plain_mean_by_hand():
@@ -73,7 +72,8 @@ def test_learner_scales_labels_by_their_largest_magnitude():
         rewards[-1] = reward_sum
         traj = Trajectory(
             states=np.zeros((n, 1)), actions=np.array(actions), behaviour_probs=np.full(n, 0.5),
-            rewards=rewards, reached_goal=reached, horizon=10,
+            rewards=rewards, terminated=reached, truncated=not reached, goal_reached=reached,
+            horizon=10,
         )
         return _Sample(traj, None, 0)
 
@@ -155,37 +155,14 @@ def test_tree_depth_binds_not_the_leaf_cap():
 def test_trajectory_reward_holds_the_goal_for_the_rest_of_the_horizon():
     reached = Trajectory(
         np.zeros((3, 1)), np.zeros(3, dtype=int), np.ones(3), np.array([-1.0, -1.0, 1.0]),
-        reached_goal=True, horizon=10,
+        terminated=True, truncated=False, goal_reached=True, horizon=10,
     )
     assert reached.trajectory_reward == pytest.approx((-1 - 1 + 1 + 1 * 7) / 10)
     unfinished = Trajectory(
         np.zeros((10, 1)), np.zeros(10, dtype=int), np.ones(10), -np.ones(10),
-        reached_goal=False, horizon=10,
+        terminated=False, truncated=True, goal_reached=False, horizon=10,
     )
     assert unfinished.trajectory_reward == -1.0
-
-
-def test_sampler_runs_each_row_to_its_end_and_records_real_transitions():
-    env = gym.make_vec("MountainCar-PB-v0", num_envs=4)
-    rng = np.random.default_rng(0)
-
-    def push_with_velocity(states):
-        probs = np.zeros((len(states), 3))
-        probs[np.arange(len(states)), np.where(states[:, 1] >= 0, 2, 0)] = 1.0
-        return probs, probs
-
-    trajectories = sample_trajectories(env, push_with_velocity, 6, rng, seed=3)
-    assert len(trajectories) == 6
-    dynamics = env.unwrapped.dynamics
-    for trajectory in trajectories:
-        assert trajectory.reached_goal and trajectory.length < 2000
-        next_states, rewards, terminated = dynamics.transition(
-            trajectory.states, trajectory.actions, rng
-        )
-        assert np.array_equal(next_states[:-1], trajectory.states[1:])
-        assert np.array_equal(rewards, trajectory.rewards)
-        assert terminated[-1] and not terminated[:-1].any()
-        assert np.all(trajectory.behaviour_probs == 1.0)
 
 
 def test_save_load_round_trip_gives_identical_probabilities(tmp_path):
@@ -197,7 +174,9 @@ def test_save_load_round_trip_gives_identical_probabilities(tmp_path):
     loaded = agents.load(path)
     assert isinstance(loaded, PolicyBoost) and loaded.get_params() == learner.get_params()
     probe = np.random.default_rng(0).uniform(-2, 12, size=(500, 1))
-    assert np.array_equal(loaded.action_probabilities(probe), learner.action_probabilities(probe))
+    assert np.array_equal(
+        loaded.behaviour_probabilities(probe), learner.behaviour_probabilities(probe)
+    )
     assert np.array_equal(loaded.act(probe, deterministic=True), learner.act(probe, True))
     assert not list(tmp_path.glob(".*tmp"))
 
@@ -219,13 +198,14 @@ def test_demonstrations_enter_pool_best_and_shape_the_first_tree():
     demo_states = np.linspace(4.0, 0.2, 20)[:, None]
     demo = Trajectory(
         demo_states, np.zeros(20, dtype=np.int64), np.ones(20),
-        np.r_[-np.ones(19), 0.0], reached_goal=True, horizon=200,
+        np.r_[-np.ones(19), 0.0], terminated=True, truncated=False, goal_reached=True,
+        horizon=200,
     )
     learner = PolicyBoost(n_trajectories=5, demonstrations=[demo])
     learner.learn("CorridorWorld-PB-v0", iterations=1, seed=0)
     # The demonstration walks left from x = 4 and scores far above random walks:
     # after one tree the policy prefers "left" where the demonstration went.
-    probs = learner.action_probabilities(np.array([[2.0], [3.0]]))
+    probs = learner.behaviour_probabilities(np.array([[2.0], [3.0]]))
     assert np.all(probs[:, 0] > 0.5)
 
 
@@ -235,7 +215,8 @@ def test_demonstrations_enter_pool_best_and_shape_the_first_tree():
         ({"step_size": -1.0}, "invalid step_size -1.0"),
         ({"n_trajectories": 0}, "invalid n_trajectories 0"),
         ({"epsilon": 1.5}, "invalid epsilon 1.5"),
-        ({"objective": "fancy"}, "invalid objective 'fancy': expected one of centralised, ranking"),
+        ({"objective": "fancy"},
+         "invalid objective 'fancy': expected one of 'centralised', 'ranking'"),
         ({"baseline": "median"}, "invalid baseline 'median'"),
         ({"pool_best": -1}, "invalid pool_best -1"),
     ],
@@ -248,7 +229,7 @@ def test_bad_hyperparameters_are_clear_errors(params, message):
 def test_unknown_learner_and_bad_seed_and_unknown_env_are_clear_errors():
     with pytest.raises(ValueError, match=r"unknown learner 'boost': expected one of .*policyboost"):
         agents.make("boost")
-    with pytest.raises(TypeError, match="invalid seed '1': expected a non-negative int"):
+    with pytest.raises(ValueError, match="invalid seed '1': expected a non-negative int"):
         PolicyBoost().learn("CorridorWorld-PB-v0", iterations=1, seed="1")
     with pytest.raises(ValueError, match="unknown env id 'Corridor-v9'"):
         PolicyBoost().learn("Corridor-v9", iterations=1, seed=0)

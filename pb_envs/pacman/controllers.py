@@ -1,20 +1,34 @@
 """The four reference Ms. Pac-Man controllers (the leaderboard's reference rows).
 
-Each is batched: ``controller.act(state)`` maps a
-:class:`~pb_envs.pacman.engine.GameState` of ``n`` games (``env.unwrapped.game`` of the
-single env, ``env.game`` of the vector env) to ``(n,)`` moves in 0..4. The random ones
-draw from the generator they are given, so a rollout replays from its seeds.
+They follow the project's controller protocol (as :mod:`agents.reference` does):
 
-- :class:`RandomController`: uniform over the five moves every tick (the spec's
-  reference row, about 500 points in the original simulator).
-- :class:`RandomNoReverseController`: uniform over the legal moves that do not reverse
-  her direction, every tick (so she only turns at junctions and corners).
-- :class:`GreedyPillController`: the shortest path to the nearest pill or power pill,
-  ghosts ignored (the simulator's ``NearestPillPacMan``: about 2,750 points, level
-  cleared about 85% of the time). Ties go to the pill listed first and to the first
-  move in the order UP, RIGHT, DOWN, LEFT, as in the simulator.
-- :class:`StarterController`: the rule-based starter player after the simulator's
-  ``StarterPacMan``: if a non-edible ghost outside the lair is closer than
+- ``Controller(env, seed=None)``: built for the env it drives, the single env (under
+  ``gym.make``'s wrappers or not) or the vector env; the random ones draw from a
+  generator seeded with ``seed`` (anything :func:`numpy.random.default_rng` takes: an
+  int, None, or a spawned ``SeedSequence``), the others ignore it.
+- ``act(observations, deterministic=False) -> (n,)`` moves in 0..4 for the batch of
+  observations the env just returned: ``(num_envs,)`` for the vector env; for the single
+  env, pass a batch of one and get ``(1,)``. The rules need the game, not the
+  features, so ``act`` reads it from the env (``env.unwrapped.game``) and the
+  observations only give the batch size. ``deterministic`` is accepted for the common
+  interface with the learners and changes nothing: a controller has one way to play.
+- ``moves(state)``: the same decision straight on a
+  :class:`~pb_envs.pacman.state.GameState` of ``n`` games, with no env
+  (:func:`play_games` uses it).
+
+The controllers, by their names in :data:`CONTROLLERS`:
+
+- ``"random"``, :class:`RandomController`: uniform over the five moves every tick (the
+  spec's reference row, about 500 points in the original simulator).
+- ``"random-no-reverse"``, :class:`RandomNoReverseController`: uniform over the legal
+  moves that do not reverse her direction, every tick (so she only turns at junctions
+  and corners).
+- ``"greedy"``, :class:`GreedyPillController`: the shortest path to the nearest pill or
+  power pill, ghosts ignored (the simulator's ``NearestPillPacMan``: about 2,750
+  points, level cleared about 85% of the time). Ties go to the pill listed first and to
+  the first move in the order UP, RIGHT, DOWN, LEFT, as in the simulator.
+- ``"starter"``, :class:`StarterController`: the rule-based starter player after the
+  simulator's ``StarterPacMan``: if a non-edible ghost outside the lair is closer than
   ``flee_distance`` (20), take the move that maximises the distance to the nearest
   such ghost; else, if an edible ghost is within ``chase_distance`` (the simulator has
   no limit; default 60), move towards the nearest one; else go to the nearest pill.
@@ -25,12 +39,15 @@ draw from the generator they are given, so a rollout replays from its seeds.
 
 from __future__ import annotations
 
+import abc
+from typing import Any
+
 import numpy as np
 
-from pb_envs.pacman.engine import GameState
-from pb_envs.pacman.env import play
 from pb_envs.pacman.ghosts import GhostController, random_ghosts
 from pb_envs.pacman.maze import FAR, maze
+from pb_envs.pacman.play import play
+from pb_envs.pacman.state import GameState
 from pb_envs.pacman.tables import tables
 
 
@@ -53,42 +70,78 @@ def nearest_pill_node(state: GameState) -> np.ndarray:
     return m.pill_nodes[distances.argmin(axis=1)]
 
 
-class RandomController:
+Seed = int | np.random.SeedSequence | None
+
+
+class PacManController(abc.ABC):
+    """The protocol's ``__init__`` and ``act`` over a rule ``moves(state)`` of the subclass."""
+
+    def __init__(self, env: Any, seed: Seed = None):
+        if not hasattr(getattr(env, "unwrapped", None), "game"):
+            raise ValueError(
+                f"invalid env {env!r}: expected a Ms. Pac-Man env (one whose unwrapped env "
+                "has the game)"
+            )
+        self.env = env
+
+    def act(self, observations: np.ndarray, deterministic: bool = False) -> np.ndarray:
+        # The env's reset replaces its game, so it is looked up on every call.
+        state = self.env.unwrapped.game
+        if state is None:
+            raise RuntimeError("call reset() on the env before act(): it reads the env's game")
+        if len(observations) != len(state):
+            raise ValueError(
+                f"invalid observations of {len(observations)} rows: expected a batch of "
+                f"the env's {len(state)} games"
+            )
+        return self.moves(state)
+
+    @abc.abstractmethod
+    def moves(self, state: GameState) -> np.ndarray:
+        """``(n,)`` moves in 0..4 for the ``n`` games of ``state``."""
+
+
+class RandomController(PacManController):
     """Uniform over UP, RIGHT, DOWN, LEFT, NEUTRAL every tick."""
 
-    def __init__(self, rng: np.random.Generator):
-        self.rng = rng
+    def __init__(self, env: Any, seed: Seed = None):
+        super().__init__(env)
+        self.rng = np.random.default_rng(seed)
 
-    def act(self, state: GameState) -> np.ndarray:
+    def moves(self, state: GameState) -> np.ndarray:
         return self.rng.integers(0, 5, size=len(state))
 
 
-class RandomNoReverseController:
+class RandomNoReverseController(PacManController):
     """Uniform over the legal moves that do not reverse her direction, every tick."""
 
-    def __init__(self, rng: np.random.Generator):
-        self.rng = rng
+    def __init__(self, env: Any, seed: Seed = None):
+        super().__init__(env)
+        self.rng = np.random.default_rng(seed)
 
-    def act(self, state: GameState) -> np.ndarray:
+    def moves(self, state: GameState) -> np.ndarray:
         uniforms = self.rng.random(len(state))
         return tables().ghost_random_move(state.pacman, state.pacman_dir, uniforms)
 
 
-class GreedyPillController:
+class GreedyPillController(PacManController):
     """The shortest path to the nearest pill or power pill; ghosts ignored."""
 
-    def act(self, state: GameState) -> np.ndarray:
+    def moves(self, state: GameState) -> np.ndarray:
         return _moves_towards(state, nearest_pill_node(state))
 
 
-class StarterController:
+class StarterController(PacManController):
     """Flee a close non-edible ghost, else chase a close edible ghost, else eat pills."""
 
-    def __init__(self, flee_distance: int = 20, chase_distance: int = 60):
+    def __init__(
+        self, env: Any, seed: Seed = None, flee_distance: int = 20, chase_distance: int = 60
+    ):
+        super().__init__(env)
         self.flee_distance = flee_distance
         self.chase_distance = chase_distance
 
-    def act(self, state: GameState) -> np.ndarray:
+    def moves(self, state: GameState) -> np.ndarray:
         m = maze()
         distances = m.distance[state.pacman[:, None], state.ghosts].astype(np.int64)
         outside = state.lair == 0
@@ -115,13 +168,23 @@ def play_games(
     """``games`` first-level games to their ends (cleared, game over, or 4,000 ticks),
     played at once through the envs' step function; returns the final states.
 
-    ``controller`` is anything with ``act(state) -> moves``; the ghosts draw from ``rng``.
+    ``controller`` is anything with ``moves(state) -> moves``; the ghosts draw from
+    ``rng``.
     """
     state = GameState(games)
     running = np.arange(games)
     while len(running):
         live = state.take(running)
-        play(live, controller.act(live), rng, ghosts, "tick")
+        play(live, controller.moves(live), rng, ghosts, "tick")
         state.put(running, live)
         running = running[~(live.terminated | live.truncated)]
     return state
+
+
+CONTROLLERS: dict[str, type[PacManController]] = {
+    "random": RandomController,
+    "random-no-reverse": RandomNoReverseController,
+    "greedy": GreedyPillController,
+    "starter": StarterController,
+}
+"""The reference controllers by name; each is built as ``CONTROLLERS[name](env, seed)``."""

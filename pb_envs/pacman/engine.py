@@ -1,9 +1,10 @@
-"""The batched Ms. Pac-Man game: state arrays over a batch of games and the tick.
+"""The tick of the batched Ms. Pac-Man game.
 
-Spec: ``shared/specs/pacman.md``, "Constants" and "One tick, in order". A
-:class:`GameState` holds ``n`` games as numpy arrays; :func:`advance` runs one tick of
-every game with a few fancy-index operations over the batch (no loop over games), so
-the single env (a batch of one) and every row of the vector env follow the same code.
+Spec: ``shared/specs/pacman.md``, "One tick, in order". A
+:class:`~pb_envs.pacman.state.GameState` holds ``n`` games as numpy arrays;
+:func:`advance` runs one tick of every game with a few fancy-index operations over the
+batch (no loop over games), so the single env (a batch of one) and every row of the
+vector env follow the same code.
 
 Randomness. Each tick of each game consumes exactly one row of
 ``UNIFORMS_PER_TICK`` = 9 draws from U[0, 1), taken in one call from the env's seeded
@@ -35,89 +36,22 @@ import numpy as np
 
 from pb_envs.pacman.ghosts import GhostController
 from pb_envs.pacman.maze import LEFT, NEUTRAL, OPPOSITE, maze
+from pb_envs.pacman.state import (
+    EAT_DISTANCE,
+    EATEN_LAIR_TIME,
+    EDIBLE_TIME,
+    EXTRA_LIFE_SCORE,
+    GHOST_SCORE,
+    INITIAL_LAIR_TIMES,
+    N_GHOSTS,
+    PILL_SCORE,
+    POWER_PILL_SCORE,
+    REVERSAL_PROBABILITY,
+    GameState,
+)
 from pb_envs.pacman.tables import tables
 
-PILL_SCORE, POWER_PILL_SCORE = 10, 50
-GHOST_SCORE = 200
-LIVES = 3
-EXTRA_LIFE_SCORE = 10_000
-EDIBLE_TIME = 200
-INITIAL_LAIR_TIMES = (40, 60, 80, 100)
-EATEN_LAIR_TIME = 40
-REVERSAL_PROBABILITY = 0.0015
-EAT_DISTANCE = 2
-LEVEL_TICKS = 4000
-MAX_SCORE = 14_400
-N_GHOSTS = 4
-GHOST_NAMES = ("Blinky", "Pinky", "Inky", "Sue")
 UNIFORMS_PER_TICK = 9
-
-
-class GameState:
-    """``n`` games as arrays; row ``i`` of every array is game ``i``.
-
-    Attributes:
-        pacman, pacman_dir: ``(n,)`` Ms. Pac-Man's node and last direction (0..4).
-        ghosts, ghost_dirs: ``(n, 4)`` each ghost's node (the lair node inside the lair)
-            and last direction (NEUTRAL before its first move out of the lair).
-        edible, lair: ``(n, 4)`` remaining edible ticks and lair ticks.
-        pills: ``(n, 225)`` which pills remain; columns follow ``maze().pill_nodes`` and
-            the last column is always False (the target of "no pill on this node").
-        pills_left, score, lives, multiplier, level_tick: ``(n,)`` counters.
-        extra_life_given, game_over: ``(n,)`` flags.
-    """
-
-    FIELDS = (
-        "pacman", "pacman_dir", "ghosts", "ghost_dirs", "edible", "lair", "pills",
-        "pills_left", "score", "lives", "multiplier", "level_tick", "extra_life_given",
-        "game_over",
-    )
-
-    def __init__(self, n: int):
-        m = maze()
-        self.pacman = np.full(n, m.pacman_start, dtype=np.int64)
-        self.pacman_dir = np.full(n, LEFT, dtype=np.int64)
-        self.ghosts = np.full((n, N_GHOSTS), m.lair, dtype=np.int64)
-        self.ghost_dirs = np.full((n, N_GHOSTS), NEUTRAL, dtype=np.int64)
-        self.edible = np.zeros((n, N_GHOSTS), dtype=np.int64)
-        self.lair = np.tile(np.array(INITIAL_LAIR_TIMES, dtype=np.int64), (n, 1))
-        self.pills = np.ones((n, m.n_pills + 1), dtype=np.bool_)
-        self.pills[:, -1] = False
-        self.pills_left = np.full(n, m.n_pills, dtype=np.int64)
-        self.score = np.zeros(n, dtype=np.int64)
-        self.lives = np.full(n, LIVES, dtype=np.int64)
-        self.multiplier = np.ones(n, dtype=np.int64)
-        self.level_tick = np.zeros(n, dtype=np.int64)
-        self.extra_life_given = np.zeros(n, dtype=np.bool_)
-        self.game_over = np.zeros(n, dtype=np.bool_)
-
-    def __len__(self) -> int:
-        return len(self.pacman)
-
-    def take(self, rows: np.ndarray) -> GameState:
-        """A copy of some games (an index array or a bool mask)."""
-        sub = GameState.__new__(GameState)
-        for name in self.FIELDS:
-            setattr(sub, name, getattr(self, name)[rows])
-        return sub
-
-    def put(self, rows: np.ndarray, games: GameState) -> None:
-        """Overwrite some games with ``games`` (as many as ``rows`` selects)."""
-        for name in self.FIELDS:
-            getattr(self, name)[rows] = getattr(games, name)
-
-    def copy(self) -> GameState:
-        return self.take(slice(None))
-
-    @property
-    def terminated(self) -> np.ndarray:
-        """Level cleared (every pill eaten) or game over."""
-        return (self.pills_left == 0) | self.game_over
-
-    @property
-    def truncated(self) -> np.ndarray:
-        """The level clock reached :data:`LEVEL_TICKS` with the episode still running."""
-        return (self.level_tick >= LEVEL_TICKS) & ~self.terminated
 
 
 def _restart_positions(s: GameState, rows: np.ndarray) -> None:
@@ -138,6 +72,13 @@ GHOST_ORDER = np.arange(N_GHOSTS)
 MAY_MOVE = np.arange(EDIBLE_TIME + 1) % 2 == 1
 MAY_MOVE[0] = True
 """Indexed by a ghost's edible time: may it move this tick (half speed when edible)."""
+
+
+def ghosts_may_move(s: GameState) -> np.ndarray:
+    """``(n, 4)`` bool: the ghosts that move this tick unless a reversal decides for them:
+    outside the lair and, when edible, only while their remaining edible time is odd
+    (half speed). The tick and the ghost agents' "decides next" both ask this."""
+    return (s.lair == 0) & MAY_MOVE[s.edible]
 
 
 def advance(
@@ -183,7 +124,7 @@ def advance(
         s.edible[power] = np.where(outside[power], EDIBLE_TIME, 0)
 
     # 3. Ghosts: a global reversal, or their normal moves.
-    movable = outside & MAY_MOVE[s.edible]
+    movable = ghosts_may_move(s)
     trigger = power | (uniforms[:, 0] < REVERSAL_PROBABILITY)
     reversing = None
     if np.count_nonzero(trigger):

@@ -1,9 +1,9 @@
-"""Ms. Pac-Man vs random ghosts, first level (``PacMan-PB-v0``); the manual is
+"""Ms. Pac-Man vs random ghosts, first level (``PacMan-PB-v0``): the Gymnasium env and its
+native vector env, adapters over the game of :mod:`~pb_envs.pacman.play`; the manual is
 :class:`PacManEnv`'s docstring."""
 
 from __future__ import annotations
 
-import functools
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -12,107 +12,18 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from pb_envs.classic import ClassicVectorEnv, invalid_action_error
-from pb_envs.pacman.engine import LEVEL_TICKS, GameState, advance, draw_uniforms
+from pb_core.checks import check_choice, check_positive_int
+from pb_core.scoring import GAME_SCORE
+from pb_envs.actions import check_action, validated_discrete_actions
+from pb_envs.autoreset import checked_autoreset_mode, checked_reset_mask
 from pb_envs.pacman.ghosts import GhostController, ghost_controller
-from pb_envs.pacman.maze import NEUTRAL, maze
 from pb_envs.pacman.observations import OBS_TYPES, OBSERVERS, observation_space
-from pb_envs.pacman.tables import tables
-from pb_envs.pacman.validation import check_one_of
+from pb_envs.pacman.play import DECISIONS, action_masks, play
+from pb_envs.pacman.render import RENDER_FPS, PacManRenderer, RendersGameZero
+from pb_envs.pacman.state import LEVEL_TICKS, GameState
 from pb_envs.rendering import check_render_mode
 
-DECISIONS = ("tick", "junction")
-RENDER_FPS = 30
-
-
-def _step_over(s: GameState, life_lost: np.ndarray) -> np.ndarray:
-    """Games whose junction-mode step is over: a decision point, or nothing left to run."""
-    return (
-        life_lost
-        | s.terminated
-        | s.truncated
-        | maze().is_junction[s.pacman]
-        | (s.pacman_dir == NEUTRAL)
-    )
-
-
-def play(
-    s: GameState,
-    actions: np.ndarray,
-    rng: np.random.Generator,
-    ghosts: GhostController,
-    decision: str,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """One env step of every game in ``s``: ``(rewards, life_lost, ticks)``.
-
-    ``decision="tick"`` runs one tick. ``decision="junction"`` runs the first tick with
-    the requested move, then follows the corridor (the only non-reversing legal move)
-    until she reaches a junction, stands still, loses a life or the episode ends; the
-    rewards of those ticks are summed. Games that finish early wait (and draw nothing)
-    while the others run on.
-    """
-    rewards, life_lost = advance(s, actions, draw_uniforms(rng, len(s)), ghosts)
-    ticks = np.ones(len(s), dtype=np.int64)
-    if decision == "tick":
-        return rewards, life_lost, ticks
-    t = tables()
-    running = np.flatnonzero(~_step_over(s, life_lost))
-    while len(running):
-        sub = s if len(running) == len(s) else s.take(running)
-        corridor = t.options[sub.pacman, sub.pacman_dir, 0]
-        sub_rewards, sub_lost = advance(sub, corridor, draw_uniforms(rng, len(sub)), ghosts)
-        if sub is not s:
-            s.put(running, sub)
-        rewards[running] += sub_rewards
-        life_lost[running] |= sub_lost
-        ticks[running] += 1
-        running = running[~_step_over(sub, sub_lost)]
-    return rewards, life_lost, ticks
-
-
-@functools.cache
-def _action_mask_of_node() -> np.ndarray:
-    masks = np.ones((maze().n_nodes + 1, 5), dtype=np.int8)
-    masks[:, :4] = maze().neighbour[:, :4] >= 0
-    masks.flags.writeable = False
-    return masks
-
-
-def action_masks(s: GameState) -> np.ndarray:
-    """``(n, 5)`` int8: which of UP, RIGHT, DOWN, LEFT lead somewhere; NEUTRAL always 1."""
-    return _action_mask_of_node()[s.pacman]
-
-
-class RendersGameZero:
-    """``render()`` and ``close()`` for an env that shows game 0 of its ``self.game``.
-
-    The renderer (a pygame canvas) is created on the first ``render()``.
-    """
-
-    render_mode: str | None
-    metadata: ClassVar[dict[str, Any]]
-    game: GameState | None
-    _renderer: Any = None
-
-    def render(self) -> np.ndarray | None:
-        if self.render_mode is None:
-            gym.logger.warn(
-                "render() called without a render_mode: pass render_mode='rgb_array' "
-                "or 'human' when making the env"
-            )
-            return None
-        if self.game is None:
-            raise RuntimeError("call reset() before render()")
-        from pb_envs.pacman.render import PacManRenderer
-
-        if self._renderer is None:
-            self._renderer = PacManRenderer(self.render_mode, self.metadata["render_fps"])
-        return self._renderer.show(self.game, 0)
-
-    def close(self) -> None:
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
+"""The vector env's autoreset modes (SAME_STEP would need the final observation in info)."""
 
 
 class PacManEnv(RendersGameZero, gym.Env[np.ndarray, np.int64]):
@@ -124,7 +35,7 @@ class PacManEnv(RendersGameZero, gym.Env[np.ndarray, np.int64]):
     section 4.4 (spec: ``shared/specs/pacman.md``). Ms. Pac-Man moves on a graph of 1,292
     nodes; four ghosts leave their lair after 40, 60, 80 and 100 ticks; a power pill
     makes them edible for 200 ticks. The raw game is ``env.unwrapped.game``, a
-    :class:`~pb_envs.pacman.engine.GameState` of one game (positions, pills, timers).
+    :class:`~pb_envs.pacman.state.GameState` of one game (positions, pills, timers).
 
     ## Action space
     ``Discrete(5)`` in the simulator's order: 0 UP, 1 RIGHT, 2 DOWN, 3 LEFT, 4 NEUTRAL
@@ -180,9 +91,17 @@ class PacManEnv(RendersGameZero, gym.Env[np.ndarray, np.int64]):
     ``decision="tick"`` it ends the episode on the same step as the level clock, with
     ``decision="junction"`` (at least one tick per step) it never binds first.
 
+    Clearing the level is the goal, a game over is not: ``info["goal_reached"]`` tells
+    them apart. The episodes are scored by the game score
+    (``metadata["episode_scoring"]`` is :data:`pb_core.scoring.GAME_SCORE`: the metric
+    is the score, the goal is read from ``info["goal_reached"]``).
+
     ## Info
     ``score``, ``lives``, ``level_tick``, ``pills_left``, ``ticks`` (ticks of this step)
     and ``action_mask`` (int8, 5: the directions with a neighbour, NEUTRAL always 1).
+    Every step adds ``goal_reached``, a bool: the level was cleared on this step (every
+    pill eaten, even if her last life went on the same tick); True only on a
+    terminating step.
 
     ## Version history
     - v0: first version, the simulator's rules of the spec.
@@ -191,6 +110,7 @@ class PacManEnv(RendersGameZero, gym.Env[np.ndarray, np.int64]):
     metadata: ClassVar[dict[str, Any]] = {
         "render_modes": ["human", "rgb_array"],
         "render_fps": RENDER_FPS,
+        "episode_scoring": GAME_SCORE,
     }
 
     def __init__(
@@ -201,8 +121,8 @@ class PacManEnv(RendersGameZero, gym.Env[np.ndarray, np.int64]):
         ghosts: str | GhostController = "random",
     ):
         check_render_mode(render_mode, self.metadata["render_modes"])
-        self.obs_type = check_one_of("obs_type", obs_type, OBS_TYPES)
-        self.decision = check_one_of("decision", decision, DECISIONS)
+        self.obs_type = check_choice("obs_type", obs_type, OBS_TYPES)
+        self.decision = check_choice("decision", decision, DECISIONS)
         self.ghosts = ghost_controller(ghosts)
         self.render_mode = render_mode
         self.observation_space = observation_space(self.obs_type)
@@ -237,44 +157,64 @@ class PacManEnv(RendersGameZero, gym.Env[np.ndarray, np.int64]):
         if self.game is None:
             raise RuntimeError("call reset() before step()")
         # A plain int in range is the common case; anything else gets the space's test.
-        if not (type(action) is int and 0 <= action < 5) and not self.action_space.contains(action):
-            raise invalid_action_error(action, self.action_space)
+        if not (type(action) is int and 0 <= action < 5):
+            check_action(action, self.action_space)
         if self._over:
             raise RuntimeError("the episode is over: call reset() before step()")
         s = self.game
         rewards, _, ticks = play(
             s, np.array([action], dtype=np.int64), self.np_random, self.ghosts, self.decision
         )
-        terminated = bool(s.pills_left[0] == 0 or s.game_over[0])
+        cleared = bool(s.pills_left[0] == 0)
+        terminated = cleared or bool(s.game_over[0])
         truncated = not terminated and bool(s.level_tick[0] >= LEVEL_TICKS)
         self._over = terminated or truncated
         if self.render_mode == "human":
             self.render()
-        return (
-            self._observe(s)[0],
-            float(rewards[0]),
-            terminated,
-            truncated,
-            self._info(int(ticks[0])),
-        )
+        info = self._info(int(ticks[0]))
+        info["goal_reached"] = cleared
+        return self._observe(s)[0], float(rewards[0]), terminated, truncated, info
 
 
 class PacManVectorEnv(VectorEnv):
     """``num_envs`` games stepped together in numpy; see :class:`PacManEnv`.
 
     One engine runs the whole batch and draws from one generator; with the same seed,
-    ``num_envs=1`` reproduces the single env exactly. Autoreset is NEXT_STEP: a row whose
-    episode ended is reset by the next ``step``, which ignores its action and returns
-    the start observation with reward 0 and both flags False (a reset draws nothing).
-    ``max_episode_steps`` (passed by ``gymnasium.make_vec`` from the registration) also
-    truncates a row after that many steps; the 4,000-tick level clock applies anyway.
-    ``info`` holds the single env's keys as arrays, each with its ``_key`` mask.
+    ``num_envs=1`` reproduces the single env exactly. ``max_episode_steps`` (passed by
+    ``gymnasium.make_vec`` from the registration) also truncates a row after that many
+    steps; the 4,000-tick level clock applies anyway. ``info`` holds the single env's
+    keys as arrays, each with its ``_key`` mask (every row): on a step, ``goal_reached``
+    is True in the rows that cleared the level on that step. ``metadata`` carries the
+    single env's ``episode_scoring`` and the instance's ``autoreset_mode``.
+
+    ## Autoreset
+    ``autoreset_mode``, a :class:`gymnasium.vector.AutoresetMode` or its value:
+
+    - ``NEXT_STEP`` (default): a row whose episode ended is reset by the next ``step``,
+      which ignores its action and returns the start observation with reward 0 and both
+      flags False (a reset draws nothing).
+    - ``DISABLED``: a row whose episode ended is frozen. Later steps ignore its action,
+      neither play nor observe it and draw nothing for it; they return its last
+      observation, reward 0, both flags False and ``goal_reached`` False, until
+      ``reset(options={"reset_mask": mask})`` restarts the rows of ``mask`` (a bool numpy
+      array of shape ``(num_envs,)`` with at least one True) and returns the
+      observations of every row. So a sampler whose rows end at different times pays
+      only for the rows still playing.
+
+    ``reset(seed=s, options={"reset_mask": mask})`` reseeds the generator first;
+    ``reset()`` without a mask restarts every row. A masked reset works in NEXT_STEP
+    mode too: its rows restart at once instead of on the next step.
+
+    Each tick, the rows that play take their draws from the generator in row order, so
+    a row's game depends on which rows play with it (a batch of one plays the single
+    env's game).
     """
 
     metadata: ClassVar[dict[str, Any]] = {
         "render_modes": ["rgb_array"],
         "render_fps": RENDER_FPS,
         "autoreset_mode": AutoresetMode.NEXT_STEP,
+        "episode_scoring": GAME_SCORE,
     }
 
     def __init__(
@@ -285,9 +225,9 @@ class PacManVectorEnv(VectorEnv):
         ghosts: str | GhostController = "random",
         max_episode_steps: int | None = None,
         render_mode: str | None = None,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
     ):
-        if isinstance(num_envs, bool) or not isinstance(num_envs, int | np.integer) or num_envs < 1:
-            raise ValueError(f"invalid num_envs {num_envs!r}: expected an int >= 1")
+        num_envs = check_positive_int("num_envs", num_envs)
         if max_episode_steps is not None and (
             isinstance(max_episode_steps, bool)
             or not isinstance(max_episode_steps, int | np.integer)
@@ -297,10 +237,13 @@ class PacManVectorEnv(VectorEnv):
                 f"invalid max_episode_steps {max_episode_steps!r}: expected an int >= 1 or None"
             )
         check_render_mode(render_mode, self.metadata["render_modes"])
-        self.num_envs = int(num_envs)
-        self.obs_type = check_one_of("obs_type", obs_type, OBS_TYPES)
-        self.decision = check_one_of("decision", decision, DECISIONS)
+        self.num_envs = num_envs
+        self.obs_type = check_choice("obs_type", obs_type, OBS_TYPES)
+        self.decision = check_choice("decision", decision, DECISIONS)
         self.ghosts = ghost_controller(ghosts)
+        self.autoreset_mode = checked_autoreset_mode(autoreset_mode)
+        self.metadata = {**self.metadata, "autoreset_mode": self.autoreset_mode}
+        self._freezes = self.autoreset_mode is AutoresetMode.DISABLED
         self.max_episode_steps = max_episode_steps
         self.render_mode = render_mode
         self.single_observation_space = observation_space(self.obs_type)
@@ -311,8 +254,11 @@ class PacManVectorEnv(VectorEnv):
         self.game: GameState | None = None
         self.steps = np.zeros(self.num_envs, dtype=np.int64)
         self.prev_done = np.zeros(self.num_envs, dtype=np.bool_)
+        # DISABLED mode only: the last observation of every row, so that a step observes
+        # the rows that played and no others.
+        self._observations: np.ndarray | None = None
 
-    def _info(self, ticks: np.ndarray) -> dict[str, Any]:
+    def _info(self, ticks: np.ndarray, **step_keys: np.ndarray) -> dict[str, Any]:
         s = self.game
         info = {
             "score": s.score.copy(),
@@ -321,6 +267,7 @@ class PacManVectorEnv(VectorEnv):
             "pills_left": s.pills_left.copy(),
             "ticks": ticks,
             "action_mask": action_masks(s),
+            **step_keys,
         }
         every_row = np.ones(self.num_envs, dtype=np.bool_)
         return {**info, **{f"_{key}": every_row.copy() for key in info}}
@@ -328,48 +275,69 @@ class PacManVectorEnv(VectorEnv):
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
+        mask = None
+        if options is not None and "reset_mask" in options:
+            mask = checked_reset_mask(options["reset_mask"], self.num_envs)
+            if self.game is None:
+                raise RuntimeError("call reset() without a reset_mask before a masked reset")
         super().reset(seed=seed)
-        self.game = GameState(self.num_envs)
-        self.steps = np.zeros(self.num_envs, dtype=np.int64)
-        self.prev_done = np.zeros(self.num_envs, dtype=np.bool_)
-        return self._observe(self.game), self._info(np.zeros(self.num_envs, dtype=np.int64))
-
-    # The classic vector envs' checks and one-line messages (they read only num_envs
-    # and single_action_space).
-    _validated_actions = ClassicVectorEnv._validated_actions
+        if mask is None:
+            self.game = GameState(self.num_envs)
+            self.steps = np.zeros(self.num_envs, dtype=np.int64)
+            self.prev_done = np.zeros(self.num_envs, dtype=np.bool_)
+            if self._freezes:
+                self._observations = self._observe(self.game)
+        else:
+            fresh = GameState(int(np.count_nonzero(mask)))
+            self.game.put(mask, fresh)
+            self.steps = np.where(mask, 0, self.steps)
+            self.prev_done = self.prev_done & ~mask
+            if self._freezes:
+                self._observations[mask] = self._observe(fresh)
+        observations = self._observations.copy() if self._freezes else self._observe(self.game)
+        return observations, self._info(np.zeros(self.num_envs, dtype=np.int64))
 
     def step(
         self, actions: Any
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         if self.game is None:
             raise RuntimeError("call reset() before step()")
-        actions = self._validated_actions(actions)
-        resetting = self.prev_done
-        rewards = np.zeros(self.num_envs, dtype=np.int64)
-        ticks = np.zeros(self.num_envs, dtype=np.int64)
-        if not resetting.any():
+        actions = validated_discrete_actions(actions, self.single_action_space, self.num_envs)
+        # The rows whose episode ended on an earlier step: NEXT_STEP resets them now,
+        # DISABLED leaves them frozen; neither plays them.
+        waiting = self.prev_done
+        if not waiting.any():
             rewards, _, ticks = play(self.game, actions, self.np_random, self.ghosts, self.decision)
+            if self._freezes:
+                self._observations = self._observe(self.game)
         else:
-            live = np.flatnonzero(~resetting)
+            rewards = np.zeros(self.num_envs, dtype=np.int64)
+            ticks = np.zeros(self.num_envs, dtype=np.int64)
+            live = np.flatnonzero(~waiting)
             if len(live):
                 sub = self.game.take(live)
                 rewards[live], _, ticks[live] = play(
                     sub, actions[live], self.np_random, self.ghosts, self.decision
                 )
                 self.game.put(live, sub)
-            self.game.put(resetting, GameState(int(resetting.sum())))
-        self.steps = np.where(resetting, 0, self.steps + 1)
-        terminated = self.game.terminated & ~resetting
-        truncated = self.game.truncated & ~resetting
+                if self._freezes:
+                    self._observations[live] = self._observe(sub)
+            if not self._freezes:
+                self.game.put(waiting, GameState(int(waiting.sum())))
+        self.steps = np.where(waiting, self.steps if self._freezes else 0, self.steps + 1)
+        terminated = self.game.terminated & ~waiting
+        truncated = self.game.truncated & ~waiting
         if self.max_episode_steps is not None:
-            truncated |= (self.steps >= self.max_episode_steps) & ~terminated & ~resetting
-        self.prev_done = terminated | truncated
+            truncated |= (self.steps >= self.max_episode_steps) & ~terminated & ~waiting
+        ended = terminated | truncated
+        self.prev_done = (ended | waiting) if self._freezes else ended
+        observations = self._observations.copy() if self._freezes else self._observe(self.game)
         return (
-            self._observe(self.game),
+            observations,
             rewards.astype(np.float64),
             terminated,
             truncated,
-            self._info(ticks),
+            self._info(ticks, goal_reached=terminated & self.game.cleared),
         )
 
     def render(self) -> list[np.ndarray] | None:
@@ -379,8 +347,6 @@ class PacManVectorEnv(VectorEnv):
             return None
         if self.game is None:
             raise RuntimeError("call reset() before render()")
-        from pb_envs.pacman.render import PacManRenderer
-
         renderer = PacManRenderer("rgb_array", self.metadata["render_fps"])
         try:
             return [renderer.show(self.game, row) for row in range(self.num_envs)]

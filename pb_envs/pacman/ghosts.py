@@ -2,7 +2,7 @@
 
 A ghost controller is any callable ``controller(state, deciding, uniforms) -> moves``:
 
-- ``state``: the :class:`~pb_envs.pacman.engine.GameState` of the batch, before the
+- ``state``: the :class:`~pb_envs.pacman.state.GameState` of the batch, before the
   ghosts move (read it, never write it);
 - ``deciding``: ``(n, 4)`` bool, the ghosts that are asked this tick: outside the lair,
   allowed to move this tick, and on a junction or on the lair's exit node;
@@ -21,17 +21,15 @@ need more randomness than the uniforms should own a generator seeded by the user
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
+from pb_core.checks import check_choice
+from pb_envs.pacman.state import GameState
 from pb_envs.pacman.tables import tables
-from pb_envs.pacman.validation import check_one_of
 
-if TYPE_CHECKING:
-    from pb_envs.pacman.engine import GameState
-
-GhostController = Callable[["GameState", np.ndarray, np.ndarray], np.ndarray]
+GhostController = Callable[[GameState, np.ndarray, np.ndarray], np.ndarray]
 
 
 def random_ghosts(state: GameState, deciding: np.ndarray, uniforms: np.ndarray) -> np.ndarray:
@@ -62,7 +60,7 @@ def ghost_controller(ghosts: Any) -> GhostController:
     """A controller from its name in :data:`GHOST_CONTROLLERS`, or a user callable as is."""
     if callable(ghosts):
         return _checked(ghosts)
-    name = check_one_of("ghosts", ghosts, list(GHOST_CONTROLLERS), more=" or a callable")
+    name = check_choice("ghosts", ghosts, list(GHOST_CONTROLLERS), more=" or a callable")
     return GHOST_CONTROLLERS[name]
 
 

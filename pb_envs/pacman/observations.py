@@ -31,8 +31,8 @@ import functools
 import numpy as np
 from gymnasium import spaces
 
-from pb_envs.pacman.engine import EDIBLE_TIME, N_GHOSTS, GameState
 from pb_envs.pacman.maze import COLUMNS, FAR, ROWS, TILE_MAP, UNITS_PER_TILE, maze
+from pb_envs.pacman.state import EDIBLE_TIME, N_GHOSTS, GameState
 
 OBS_TYPES = ("features", "grid")
 N_FEATURES = 25

@@ -1,4 +1,5 @@
-"""Drawing one game of a :class:`~pb_envs.pacman.engine.GameState` with pygame.
+"""Drawing one game of a :class:`~pb_envs.pacman.state.GameState` with pygame, and the
+``render()`` of the envs that show one.
 
 The arcade's look: blue wall outlines on black, the ghost house with its pink door,
 peach pills and blinking power pills, Ms. Pac-Man in yellow with her red bow and a
@@ -6,20 +7,25 @@ chomping mouth that faces her heading, Blinky red, Pinky pink, Inky cyan and Sue
 orange with eyes that look where they go, edible ghosts blue (flashing white in their
 last 50 ticks), the score and level clock above the maze, the lives and pills left
 below. The maze is drawn once per renderer and blitted under every frame.
+
+pygame is imported by the first renderer, not by this module, so an env that never
+renders never loads it.
 """
 
 from __future__ import annotations
 
 import itertools
 import math
-from typing import Any
+from typing import Any, ClassVar
 
+import gymnasium as gym
 import numpy as np
 
-from pb_envs.pacman.engine import N_GHOSTS, GameState
 from pb_envs.pacman.maze import COLUMNS, LEFT, NEUTRAL, ROWS, STEPS, TILE_MAP, maze
+from pb_envs.pacman.state import N_GHOSTS, GameState
 from pb_envs.rendering import PygameCanvas, import_pygame
 
+RENDER_FPS = 30
 TILE = 16
 PIXELS_PER_UNIT = TILE // 4
 HUD_TOP, HUD_BOTTOM = 36, 36
@@ -251,3 +257,33 @@ class PacManRenderer:
 
     def close(self) -> None:
         self.canvas.close()
+
+
+class RendersGameZero:
+    """``render()`` and ``close()`` for an env that shows game 0 of its ``self.game``.
+
+    The renderer (a pygame canvas) is created on the first ``render()``.
+    """
+
+    render_mode: str | None
+    metadata: ClassVar[dict[str, Any]]
+    game: GameState | None
+    _renderer: PacManRenderer | None = None
+
+    def render(self) -> np.ndarray | None:
+        if self.render_mode is None:
+            gym.logger.warn(
+                "render() called without a render_mode: pass render_mode='rgb_array' "
+                "or 'human' when making the env"
+            )
+            return None
+        if self.game is None:
+            raise RuntimeError("call reset() before render()")
+        if self._renderer is None:
+            self._renderer = PacManRenderer(self.render_mode, self.metadata["render_fps"])
+        return self._renderer.show(self.game, 0)
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None

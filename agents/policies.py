@@ -1,0 +1,213 @@
+"""Policy families: what a learner's policy is, given its preferences at a batch of states.
+
+A learner holds preferences — Ψ(s, ·) of a tree potential, a table row, Q(s, ·) — and a
+family turns them into the policy. The sampler, the gradient labels and ``act`` all go
+through the family, so there is one sampler, and Eq. 3 / Eq. 4 are written once.
+
+Every family offers, for preferences ``(n, ·)`` of n states:
+
+- ``sample(preferences, rng)``: actions drawn from the behaviour policy β (the policy as
+  sampled, exploration included), and the probability stored with each step (β of the
+  drawn action; a density for continuous actions);
+- ``probabilities(preferences, actions)``: β(a_t|s_t) of given actions;
+- ``greedy(preferences)``: the deterministic evaluation action;
+- ``distribution(preferences)``: β(·|s), ``(n, n_actions)`` (discrete families only).
+
+A :class:`DifferentiableFamily` (the policy-gradient learners') adds the derivatives with
+respect to the preferences, at the taken actions:
+
+- ``policy_probabilities(preferences, actions)``: π(a_t|s_t), the policy without
+  exploration;
+- ``gradient(preferences, actions)``: ∂π(a_t|s_t)/∂Ψ (Eq. 3, Eq. 4);
+- ``log_gradient(preferences, actions)``: ∂ log β(a_t|s_t)/∂Ψ, the factor of Eq. 6.
+
+Random draws: one uniform per row for a discrete family (inverse CDF), one standard
+normal per action dimension and row for the Gaussian, from the generator given.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+import numpy as np
+
+
+def softmax(preferences: np.ndarray) -> np.ndarray:
+    """exp Ψ / Σ exp Ψ over the last axis, shifted by the maximum for stability."""
+    shifted = np.exp(preferences - preferences.max(axis=1, keepdims=True))
+    return shifted / shifted.sum(axis=1, keepdims=True)
+
+
+def draw_categorical(distribution: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """One action per row of ``distribution`` ``(n, A)`` by inverse CDF, one uniform per row."""
+    cumulative = np.cumsum(distribution, axis=1)
+    u = rng.random(len(distribution))[:, None] * cumulative[:, -1:]
+    return np.minimum((u >= cumulative).sum(axis=1), distribution.shape[1] - 1)
+
+
+class PolicyFamily(ABC):
+    """A policy over preferences (module docstring)."""
+
+    @abstractmethod
+    def sample(
+        self, preferences: np.ndarray, rng: np.random.Generator
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(actions, stored probabilities) for a batch."""
+
+    @abstractmethod
+    def probabilities(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        """β(a_t|s_t) of the given actions."""
+
+    @abstractmethod
+    def greedy(self, preferences: np.ndarray) -> np.ndarray:
+        """The deterministic evaluation action of every row."""
+
+
+class DiscreteFamily(PolicyFamily):
+    """A family over ``n_actions`` discrete actions, given by its full distribution β(·|s)."""
+
+    @abstractmethod
+    def distribution(self, preferences: np.ndarray) -> np.ndarray:
+        """β(·|s), shape ``(n, n_actions)``."""
+
+    def sample(
+        self, preferences: np.ndarray, rng: np.random.Generator
+    ) -> tuple[np.ndarray, np.ndarray]:
+        behaviour = self.distribution(preferences)
+        drawn = draw_categorical(behaviour, rng)
+        return drawn, behaviour[np.arange(len(drawn)), drawn]
+
+    def probabilities(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        return self.distribution(preferences)[np.arange(len(actions)), actions]
+
+    def greedy(self, preferences: np.ndarray) -> np.ndarray:
+        """argmax of the preferences, the first maximiser on ties."""
+        return preferences.argmax(axis=1)
+
+
+class DifferentiableFamily(PolicyFamily):
+    """A family whose probabilities are differentiable in the preferences (module docstring)."""
+
+    @abstractmethod
+    def policy_probabilities(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        """π(a_t|s_t), without exploration."""
+
+    @abstractmethod
+    def gradient(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        """∂π(a_t|s_t)/∂Ψ at the taken actions."""
+
+    @abstractmethod
+    def log_gradient(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        """∂ log β(a_t|s_t)/∂Ψ at the taken actions."""
+
+
+class GibbsFamily(DiscreteFamily, DifferentiableFamily):
+    """The Gibbs (softmax) policy with ε-greedy exploration (paper, section 2.3):
+
+        π(a|s) = exp Ψ(s, a) / Σ_b exp Ψ(s, b),      β(a|s) = (1 - ε)·π(a|s) + ε/|A|.
+
+    Ψ(s, a) here is the preference of the taken action a_t; the derivatives are with
+    respect to it:
+
+        ∂π(a_t|s_t)/∂Ψ(s_t, a_t) = π(1 - π)                          (Eq. 3)
+        ∂ log β(a_t|s_t)/∂Ψ(s_t, a_t) = (1 - ε)·π(1 - π)/β,
+
+    which is 1 - π at ε = 0.
+    """
+
+    def __init__(self, epsilon: float = 0.0):
+        self.epsilon = float(epsilon)
+
+    def distribution(self, preferences: np.ndarray) -> np.ndarray:
+        return self.explore(softmax(preferences))
+
+    def explore(self, policy: np.ndarray) -> np.ndarray:
+        """β from π: (1 - ε)·π + ε/|A|, for whole distributions ``(n, A)``."""
+        return (1.0 - self.epsilon) * policy + self.epsilon / policy.shape[1]
+
+    def policy_probabilities(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        return softmax(preferences)[np.arange(len(actions)), actions]
+
+    def behaviour_of(self, policy_probs: np.ndarray, n_actions: int) -> np.ndarray:
+        """β(a_t|s_t) from π(a_t|s_t)."""
+        return (1.0 - self.epsilon) * policy_probs + self.epsilon / n_actions
+
+    def gradient(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        chosen = self.policy_probabilities(preferences, actions)
+        return chosen * (1.0 - chosen)
+
+    def log_gradient(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        return self.log_gradient_of(
+            self.policy_probabilities(preferences, actions), preferences.shape[1]
+        )
+
+    def log_gradient_of(self, policy_probs: np.ndarray, n_actions: int) -> np.ndarray:
+        """∂ log β/∂Ψ from π(a_t|s_t) already computed."""
+        behaviour = self.behaviour_of(policy_probs, n_actions)
+        return (1.0 - self.epsilon) * policy_probs * (1.0 - policy_probs) / behaviour
+
+
+class EpsilonGreedyFamily(DiscreteFamily):
+    """ε-greedy over action values Q(s, ·) (the value-based learners).
+
+    The greedy mass 1 - ε is split evenly among tied maximisers (a fresh Q = 0 ties every
+    action, and a first-index tie-break would push one action only); every action gets
+    ε/|A| more. The evaluation action is the first maximiser.
+    """
+
+    def __init__(self, epsilon: float = 0.0):
+        self.epsilon = float(epsilon)
+
+    def distribution(self, preferences: np.ndarray) -> np.ndarray:
+        best = preferences == preferences.max(axis=1, keepdims=True)
+        greedy = best / best.sum(axis=1, keepdims=True)
+        return (1.0 - self.epsilon) * greedy + self.epsilon / preferences.shape[1]
+
+
+class GaussianFamily(DifferentiableFamily):
+    """A Gaussian policy per action dimension around the potential (paper, section 2.3):
+
+        π(a|s) = Π_k N(a_k; Ψ_k(s), σ²),   a sample clipped to the action box [low, high].
+
+    The density is the normalised Gaussian with the usual 2σ² (the paper's formula drops
+    the 2, which only rescales the gradient by 2, a factor the step size absorbs; the
+    normalised density makes the stored probabilities true densities). There is no
+    ε-greedy on top, so β = π. Preferences and actions are ``(n, k)``; the derivatives
+    are per dimension, ``(n, k)``:
+
+        ∂π(a|s)/∂Ψ_k = π(a|s)·(a_k - Ψ_k(s))/σ²                      (Eq. 4)
+        ∂ log π(a|s)/∂Ψ_k = (a_k - Ψ_k(s))/σ².
+
+    The greedy action is the mean, clipped. The stored probability of a clipped sample
+    is the density at the clipped action, the action the env received.
+    """
+
+    def __init__(self, width: float, low: np.ndarray, high: np.ndarray):
+        self.width = float(width)
+        self.low = np.asarray(low, dtype=np.float64)
+        self.high = np.asarray(high, dtype=np.float64)
+
+    def sample(
+        self, preferences: np.ndarray, rng: np.random.Generator
+    ) -> tuple[np.ndarray, np.ndarray]:
+        noise = rng.standard_normal(preferences.shape)
+        actions = np.clip(preferences + self.width * noise, self.low, self.high)
+        return actions, self.probabilities(preferences, actions)
+
+    def probabilities(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        return self.policy_probabilities(preferences, actions)
+
+    def policy_probabilities(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        z = (actions - preferences) / self.width
+        log_density = -0.5 * z**2 - np.log(self.width * np.sqrt(2.0 * np.pi))
+        return np.exp(log_density.sum(axis=1))
+
+    def gradient(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        density = self.policy_probabilities(preferences, actions)
+        return density[:, None] * self.log_gradient(preferences, actions)
+
+    def log_gradient(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        return (actions - preferences) / self.width**2
+
+    def greedy(self, preferences: np.ndarray) -> np.ndarray:
+        return np.clip(preferences, self.low, self.high)

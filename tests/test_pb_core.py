@@ -1,0 +1,120 @@
+"""pb_core: the shared checks, atomic files, episode scoring and the trajectory record."""
+
+import json
+import os
+import stat
+
+import numpy as np
+import pytest
+
+from pb_core.checks import check_choice, check_number, check_positive_int, check_seed
+from pb_core.files import write_atomically, write_json_atomically
+from pb_core.scoring import (
+    GAME_SCORE,
+    HOVERING_STEPS,
+    RETURN,
+    STEPS_TO_GOAL,
+    EpisodeScoring,
+    scoring_of,
+)
+from pb_core.trajectory import Trajectory
+
+
+@pytest.mark.parametrize("seed", ["1", 1.0, True, -1, None])
+def test_a_bad_seed_is_a_value_error(seed):
+    with pytest.raises(ValueError, match=rf"^invalid seed {seed!r}: expected a non-negative int$"):
+        check_seed(seed)
+
+
+def test_checks_accept_numpy_scalars_and_name_the_bad_value():
+    assert check_seed(np.int64(3)) == 3 and type(check_seed(np.int64(3))) is int
+    assert check_positive_int("m", np.int32(2)) == 2
+    with pytest.raises(ValueError, match=r"^invalid m 0: expected an int >= 1$"):
+        check_positive_int("m", 0)
+    with pytest.raises(ValueError, match=r"^invalid eta 0.0: expected a number > 0.0$"):
+        check_number("eta", 0.0, 0.0, open_low=True)
+    with pytest.raises(ValueError, match=r"^invalid mode 'x': expected one of 'a', 'b' or None$"):
+        check_choice("mode", "x", ("a", "b"), more=" or None")
+
+
+def test_atomic_write_leaves_no_temporary_and_a_group_readable_file(tmp_path):
+    path = tmp_path / "sub" / "result.json"
+    old_mask = os.umask(0o022)
+    try:
+        write_json_atomically(path, {"a": 1})
+    finally:
+        os.umask(old_mask)
+    assert json.loads(path.read_text()) == {"a": 1}
+    assert stat.S_IMODE(path.stat().st_mode) == 0o644
+    assert [p.name for p in path.parent.iterdir()] == ["result.json"]
+
+
+def test_a_failed_write_keeps_the_old_file_and_no_temporary(tmp_path):
+    path = tmp_path / "result.json"
+    path.write_text("old")
+
+    def fail(stream):
+        stream.write(b"half")
+        raise RuntimeError("crash")
+
+    with pytest.raises(RuntimeError, match="crash"):
+        write_atomically(path, fail)
+    assert path.read_text() == "old"
+    assert [p.name for p in tmp_path.iterdir()] == ["result.json"]
+
+
+def _trajectory(rewards, goal_reached, scoring, terminated=True, horizon=10):
+    n = len(rewards)
+    return Trajectory(
+        np.zeros((n, 1)), np.zeros(n, dtype=np.int64), np.ones(n), np.array(rewards, float),
+        terminated=terminated, truncated=not terminated, goal_reached=goal_reached,
+        horizon=horizon, scoring=scoring,
+    )
+
+
+def test_steps_to_goal_holds_the_goal_reward_only_when_the_goal_was_reached():
+    goal = _trajectory([-1.0, -1.0, 1.0], True, STEPS_TO_GOAL)
+    assert goal.trajectory_reward == pytest.approx((-1 - 1 + 1 + 1 * 7) / 10)
+    assert goal.headline == 3.0
+    unfinished = _trajectory([-1.0] * 10, False, STEPS_TO_GOAL, terminated=False)
+    assert unfinished.trajectory_reward == -1.0 and unfinished.headline == 10.0
+
+
+def test_a_game_over_is_not_a_goal_and_scores_its_return():
+    # A Pac-Man death on a pill tick: the last reward is not held for the horizon.
+    death = _trajectory([10.0, 0.0, 10.0], False, GAME_SCORE, horizon=100)
+    assert death.trajectory_reward == pytest.approx(20.0 / 100)
+    assert death.headline == 20.0
+    cleared = _trajectory([10.0, 50.0], True, GAME_SCORE, horizon=100)
+    assert cleared.trajectory_reward == pytest.approx(60.0 / 100)
+
+
+def test_hovering_steps_count_steps_until_the_crash():
+    crash = _trajectory([-1.0, -2.0, -500.0], False, HOVERING_STEPS, horizon=6000)
+    assert crash.headline == 3.0 and not crash.goal_reached
+    assert crash.trajectory_reward == pytest.approx(-503.0 / 6000)
+
+
+def test_goal_reached_reads_where_the_scoring_says():
+    terminated = np.array([True, True, False])
+    assert STEPS_TO_GOAL.goal_reached(terminated, {}).tolist() == [True, True, False]
+    assert HOVERING_STEPS.goal_reached(terminated, {}).tolist() == [False, False, False]
+    info = {"goal_reached": np.array([False, True, True])}
+    assert GAME_SCORE.goal_reached(terminated, info).tolist() == [False, True, False]
+    with pytest.raises(ValueError, match="info\\['goal_reached'\\]"):
+        GAME_SCORE.goal_reached(terminated, {})
+
+
+def test_scoring_declarations_are_checked():
+    with pytest.raises(ValueError, match="invalid metric 'time'"):
+        EpisodeScoring("time", "none")
+    with pytest.raises(ValueError, match="needs a goal"):
+        EpisodeScoring("steps_to_goal", "none")
+
+    class Env:
+        def __init__(self, metadata):
+            self.metadata = metadata
+
+    assert scoring_of(Env({})) == RETURN
+    with pytest.raises(ValueError, match=r"expected a pb_core\.scoring\.EpisodeScoring"):
+        scoring_of(Env({"episode_scoring": "steps"}))
