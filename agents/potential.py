@@ -9,12 +9,23 @@ least-squares regression on the gradient labels, from zero (``boost_from_average
 off, so a leaf's value is the mean label of its examples) with ``learning_rate = η_t``,
 so that the tree LightGBM stores is already η_t·h_t.
 
-Evaluating Ψ never costs one LightGBM call per tree: after every fit the new tree's
-text is appended to one merged LightGBM model (the model-file format allows any number
-of trees), so Ψ on a batch of states for all actions is one ``Booster.predict`` call
-over ``n_states × n_actions`` rows, summing all trees in LightGBM's C++ code.
-``increment(states, since=k)`` sums only the trees after the first k, which lets a
-caller holding Ψ from k trees ago bring it up to date cheaply.
+Evaluating Ψ never costs one call per tree, and adding a tree never re-reads the
+others: every fitted tree's LightGBM model text is appended to one
+:class:`~agents.forest.Forest`, which parses it once and sums all trees in compiled
+code, bit-identical to LightGBM's own ``predict`` of the merged model (which
+:meth:`TreePotential.model_string` writes, for saving). ``increment(states, since=k)``
+sums only the trees after the first k, which lets a caller holding Ψ from k trees ago
+bring it up to date cheaply.
+
+A fit that finds no split (fewer than two leaves' worth of examples, or labels that no
+split separates) is stored by LightGBM as a one-leaf tree whose value is the mean label,
+without the learning rate (LightGBM's constant-tree path skips the shrinkage); the
+potential stores η_t times that mean, the η_t·h_t of a least-squares h_t without a split.
+
+Continuous actions (the paper's helicopter: "four policy functions simultaneously, each
+for an input") use :class:`VectorTreePotential`: one forest per action dimension over
+the state alone, Ψ(s) = Ψ0 + Σ_t η_t h_t(s) with h_t(s) in R^k, one tree per dimension
+per iteration.
 
 Tree size. The paper's "tree depth" (100) is LightGBM's ``max_depth``. So that depth,
 not LightGBM's leaf cap, limits a tree, ``num_leaves`` is set for every fit to
@@ -40,7 +51,58 @@ import math
 import lightgbm as lgb
 import numpy as np
 
+from agents.forest import Forest
+
 LIGHTGBM_MAX_LEAVES = 131072
+
+
+def tree_params(
+    n_examples: int, step_size: float, seed: int, max_depth: int, min_leaf_fraction: float,
+    num_threads: int,
+) -> dict:
+    """The LightGBM parameters of one fit (see the module docstring for the leaf count)."""
+    min_leaf = max(1, math.ceil(min_leaf_fraction * n_examples))
+    return {
+        "objective": "regression",
+        "boosting": "gbdt",
+        "learning_rate": step_size,
+        "boost_from_average": False,
+        "max_depth": max_depth,
+        "num_leaves": int(min(LIGHTGBM_MAX_LEAVES, max(2, math.ceil(n_examples / min_leaf)))),
+        "min_data_in_leaf": min_leaf,
+        "min_sum_hessian_in_leaf": 0.0,
+        "lambda_l2": 0.0,
+        "num_threads": num_threads,
+        "deterministic": True,
+        "force_row_wise": True,
+        "seed": seed,
+        "verbosity": -1,
+    }
+
+
+def fit_one_tree(
+    inputs: np.ndarray, labels: np.ndarray, params: dict, categorical: list[int]
+) -> tuple[lgb.Booster, str]:
+    """One boosting round on ``(inputs, labels)``: the booster and its model text, whose
+    one tree is η_t·h_t (a no-split tree's value scaled by η_t: module docstring)."""
+    dataset = lgb.Dataset(
+        inputs, labels, categorical_feature=categorical, params={"verbosity": -1}
+    )
+    booster = lgb.train(params, dataset, num_boost_round=1)
+    text = booster.model_to_string()
+    if "\nnum_leaves=1\n" in text:
+        constant = params["learning_rate"] * float(np.mean(labels))
+        text = _with_constant_leaf(text, constant)
+        booster = lgb.Booster(model_str=text)
+    return booster, text
+
+
+def _with_constant_leaf(text: str, value: float) -> str:
+    """A one-leaf model text with its leaf value replaced (repr round-trips the double)."""
+    lines = text.split("\n")
+    index = next(k for k, line in enumerate(lines) if line.startswith("leaf_value="))
+    lines[index] = f"leaf_value={value!r}"
+    return "\n".join(lines)
 
 
 class TreePotential:
@@ -59,34 +121,18 @@ class TreePotential:
         self.max_depth = int(max_depth)
         self.min_leaf_fraction = float(min_leaf_fraction)
         self.num_threads = int(num_threads)
-        self._header: str | None = None
-        self._trees: list[str] = []
-        self._booster: lgb.Booster | None = None
+        self._forest = Forest()
 
     @property
     def n_trees(self) -> int:
-        return len(self._trees)
+        return self._forest.n_trees
 
     def tree_params(self, labels: np.ndarray, step_size: float, seed: int) -> dict:
-        """The LightGBM parameters of one fit (see the module docstring for the leaf count)."""
-        n_examples = len(labels)
-        min_leaf = max(1, math.ceil(self.min_leaf_fraction * n_examples))
-        return {
-            "objective": "regression",
-            "boosting": "gbdt",
-            "learning_rate": step_size,
-            "boost_from_average": False,
-            "max_depth": self.max_depth,
-            "num_leaves": int(min(LIGHTGBM_MAX_LEAVES, max(2, math.ceil(n_examples / min_leaf)))),
-            "min_data_in_leaf": min_leaf,
-            "min_sum_hessian_in_leaf": 0.0,
-            "lambda_l2": 0.0,
-            "num_threads": self.num_threads,
-            "deterministic": True,
-            "force_row_wise": True,
-            "seed": seed,
-            "verbosity": -1,
-        }
+        """The LightGBM parameters of one fit on ``labels``."""
+        return tree_params(
+            len(labels), step_size, seed, self.max_depth, self.min_leaf_fraction,
+            self.num_threads,
+        )
 
     def features(self, states: np.ndarray, actions: np.ndarray) -> np.ndarray:
         """The model's input rows: the raw state features, then the action."""
@@ -113,51 +159,22 @@ class TreePotential:
         labels = np.asarray(labels, dtype=np.float64)
         if not labels.any():
             return None
-        action_column = inputs.shape[1] - 1
-        dataset = lgb.Dataset(
-            inputs, labels, categorical_feature=[action_column], params={"verbosity": -1}
+        booster, text = fit_one_tree(
+            inputs, labels, self.tree_params(labels, step_size, seed), [inputs.shape[1] - 1]
         )
-        tree = lgb.train(self.tree_params(labels, step_size, seed), dataset, num_boost_round=1)
-        self._append(tree.model_to_string())
-        return tree
-
-    def _append(self, model_text: str) -> None:
-        start = model_text.index("Tree=0\n")
-        end = model_text.index("end of trees")
-        header = "".join(
-            line + "\n"
-            for line in model_text[:start].splitlines()
-            if not line.startswith("tree_sizes=")
-        )
-        body = model_text[start + len("Tree=0\n") : end].rstrip("\n")
-        if self._header is None:
-            self._header = header
-        self._trees.append(body)
-        self._booster = lgb.Booster(model_str=self.model_string())
+        self._forest.append(text)
+        return booster
 
     def model_string(self) -> str:
         """All trees as one LightGBM model (empty string before the first tree)."""
-        if not self._trees:
-            return ""
-        trees = "".join(f"Tree={k}\n{body}\n\n\n" for k, body in enumerate(self._trees))
-        return f"{self._header}\n{trees}end of trees\n"
+        return self._forest.model_string()
 
     def load_model_string(self, text: str) -> None:
         """Restore the trees written by :meth:`model_string`."""
-        self._header, self._trees, self._booster = None, [], None
-        if not text:
-            return
-        booster = lgb.Booster(model_str=text)
-        start = text.index("Tree=0\n")
-        self._header = text[:start].rstrip("\n") + "\n"
-        pieces = text[start : text.index("end of trees")].split("Tree=")[1:]
-        self._trees = [piece.split("\n", 1)[1].rstrip("\n") for piece in pieces]
-        if booster.num_trees() != len(self._trees):
-            raise ValueError(
-                f"invalid potential model: {booster.num_trees()} trees in LightGBM's reading, "
-                f"{len(self._trees)} in ours"
-            )
-        self._booster = booster
+        forest = Forest()
+        if text:
+            forest.append(text)
+        self._forest = forest
 
     def values(self, states: np.ndarray) -> np.ndarray:
         """Ψ(s, a) for every state and action, shape ``(n_states, n_actions)``."""
@@ -166,20 +183,79 @@ class TreePotential:
     def increment(self, states: np.ndarray, since: int, until: int | None = None) -> np.ndarray:
         """Σ η_t·h_t(s, a) over the trees after the first ``since`` (up to ``until``).
 
-        What Ψ gained since it had ``since`` trees; one LightGBM call over all states
-        and actions, whatever the number of trees.
+        What Ψ gained since it had ``since`` trees, for all states and actions at once.
         """
         states = np.asarray(states, dtype=np.float64)
-        n = len(states)
-        until = self.n_trees if until is None else min(until, self.n_trees)
-        if self._booster is None or since >= until or n == 0:
-            return np.zeros((n, self.n_actions))
-        inputs = self.features(
-            np.repeat(states.reshape(n, -1), self.n_actions, axis=0),
-            np.tile(np.arange(self.n_actions), n),
+        states = states.reshape(len(states), -1)
+        if self.n_trees == 0:
+            return np.zeros((len(states), self.n_actions))
+        return self._forest.predict_actions(states, self.n_actions, since, until)
+
+
+class VectorTreePotential:
+    """Ψ(s) in R^k for continuous actions: one forest per action dimension (module docstring)."""
+
+    def __init__(
+        self,
+        n_outputs: int,
+        initial_value: float = 0.0,
+        max_depth: int = 100,
+        min_leaf_fraction: float = 0.005,
+        num_threads: int = 1,
+    ):
+        self.n_outputs = int(n_outputs)
+        self.initial_value = float(initial_value)
+        self.max_depth = int(max_depth)
+        self.min_leaf_fraction = float(min_leaf_fraction)
+        self.num_threads = int(num_threads)
+        self._forests = [Forest() for _ in range(self.n_outputs)]
+
+    @property
+    def n_trees(self) -> int:
+        """Boosting iterations so far (each added one tree per dimension)."""
+        return self._forests[0].n_trees
+
+    def fit_tree(
+        self, states: np.ndarray, labels: np.ndarray, step_size: float, seed: int
+    ) -> None:
+        """Fit h_t,k to the labels of every dimension k, ``labels`` of shape ``(n, k)``,
+        and add η_t·h_t to Ψ; an all-zero column fits h_t,k ≡ 0 (a constant zero tree)."""
+        states = np.asarray(states, dtype=np.float64).reshape(len(labels), -1)
+        labels = np.asarray(labels, dtype=np.float64).reshape(len(states), self.n_outputs)
+        params = tree_params(
+            len(states), step_size, seed, self.max_depth, self.min_leaf_fraction,
+            self.num_threads,
         )
-        raw = self._booster.predict(
-            inputs, raw_score=True, start_iteration=since, num_iteration=until - since,
-            num_threads=self.num_threads,
+        for forest, column in zip(self._forests, labels.T, strict=True):
+            forest.append(fit_one_tree(states, column, params, [])[1])
+
+    def values(self, states: np.ndarray) -> np.ndarray:
+        """Ψ(s) for every state, shape ``(n_states, n_outputs)``."""
+        return self.initial_value + self.increment(states, since=0)
+
+    def increment(self, states: np.ndarray, since: int, until: int | None = None) -> np.ndarray:
+        states = np.asarray(states, dtype=np.float64)
+        states = states.reshape(len(states), -1)
+        if self.n_trees == 0:
+            return np.zeros((len(states), self.n_outputs))
+        return np.column_stack(
+            [forest.predict(states, since, until) for forest in self._forests]
         )
-        return raw.reshape(n, self.n_actions)
+
+    def model_strings(self) -> list[str]:
+        """One LightGBM model per dimension (empty strings before the first iteration)."""
+        return [forest.model_string() for forest in self._forests]
+
+    def load_model_strings(self, texts: list[str]) -> None:
+        """Restore the forests written by :meth:`model_strings`."""
+        if len(texts) != self.n_outputs:
+            raise ValueError(
+                f"invalid potential: {len(texts)} models, expected {self.n_outputs}"
+            )
+        forests = [Forest() for _ in texts]
+        for forest, text in zip(forests, texts, strict=True):
+            if text:
+                forest.append(text)
+        if len({forest.n_trees for forest in forests}) != 1:
+            raise ValueError("invalid potential: its dimensions hold different numbers of trees")
+        self._forests = forests

@@ -2,6 +2,7 @@
 
 import math
 
+import lightgbm as lgb
 import numpy as np
 import pytest
 
@@ -9,7 +10,7 @@ import agents
 import pb_envs  # noqa: F401  (registers the env ids)
 from agents.policyboost import PolicyBoost, centralised_labels, ranking_labels
 from agents.pools import BestPool, ReservoirPool
-from agents.potential import TreePotential
+from agents.potential import TreePotential, VectorTreePotential
 from pb_core.trajectory import Trajectory
 
 
@@ -129,6 +130,54 @@ def test_merged_potential_equals_the_sum_of_its_trees():
     assert np.ptp(expected) > 0.5
 
 
+def test_merged_potential_is_bit_identical_to_lightgbm_and_round_trips():
+    rng = np.random.default_rng(4)
+    states = rng.uniform(-1, 1, size=(800, 3))
+    actions = rng.integers(0, 4, size=800)
+    potential = TreePotential(4, initial_value=0.0, min_leaf_fraction=0.02)
+    for k in range(5):
+        labels = np.cos((k + 1) * states[:, 0]) * (actions - 1.5) + states[:, 2]
+        potential.fit_tree(states, actions, labels, step_size=0.3, seed=k)
+    query = rng.uniform(-2, 2, size=(40, 3))
+    rows = potential.features(np.repeat(query, 4, axis=0), np.tile(np.arange(4), 40))
+    merged = lgb.Booster(model_str=potential.model_string())
+    assert np.array_equal(
+        potential.values(query), merged.predict(rows, raw_score=True).reshape(40, 4)
+    )
+    restored = TreePotential(4, initial_value=0.0)
+    restored.load_model_string(potential.model_string())
+    assert restored.n_trees == 5 and np.array_equal(restored.values(query), potential.values(query))
+
+
+def test_a_fit_without_a_split_adds_step_size_times_the_mean_label():
+    # Too few examples for two leaves: LightGBM stores the mean label unshrunk; Ψ gains
+    # η times it, as a least-squares h_t without a split would give.
+    potential = TreePotential(2, initial_value=1.0, min_leaf_fraction=0.6)
+    states, actions = np.linspace(0, 1, 10)[:, None], np.tile([0, 1], 5)
+    potential.fit_tree(states, actions, np.full(10, 0.5), step_size=0.1, seed=0)
+    assert potential.n_trees == 1
+    assert np.array_equal(potential.values(np.zeros((3, 1))), np.full((3, 2), 1.0 + 0.1 * 0.5))
+
+
+def test_a_vector_potential_fits_one_forest_per_dimension():
+    rng = np.random.default_rng(2)
+    states = rng.uniform(-1, 1, size=(2000, 2))
+    targets = np.column_stack((states[:, 0] > 0, -1.0 * (states[:, 1] > 0.5))).astype(float)
+    potential = VectorTreePotential(2, min_leaf_fraction=0.01)
+    potential.fit_tree(states, targets, step_size=0.5, seed=0)
+    potential.fit_tree(states, targets, step_size=0.5, seed=1)
+    assert potential.n_trees == 2
+    probe = np.array([[0.5, 0.9], [-0.5, 0.0]])
+    # Two half steps towards a step function the trees represent exactly.
+    assert np.allclose(potential.values(probe), [[1.0, -1.0], [0.0, 0.0]], atol=1e-12)
+    assert np.allclose(potential.increment(probe, since=1), [[0.5, -0.5], [0.0, 0.0]])
+    restored = VectorTreePotential(2)
+    restored.load_model_strings(potential.model_strings())
+    assert np.array_equal(restored.values(probe), potential.values(probe))
+    with pytest.raises(ValueError, match="invalid potential: 1 models, expected 2"):
+        restored.load_model_strings(potential.model_strings()[:1])
+
+
 def test_all_zero_labels_store_no_tree():
     potential = TreePotential(2)
     states, actions = np.zeros((10, 1)), np.zeros(10, dtype=np.int64)
@@ -143,10 +192,10 @@ def test_tree_depth_binds_not_the_leaf_cap():
     actions = np.zeros(4000, dtype=np.int64)
     labels = rng.normal(size=4000)
     shallow = TreePotential(1, max_depth=3, min_leaf_fraction=1e-9)
-    shallow.fit_tree(states, actions, labels, 1.0, seed=0)
+    shallow_tree = shallow.fit_tree(states, actions, labels, 1.0, seed=0)
     deep = TreePotential(1, max_depth=100, min_leaf_fraction=1e-9)
     tree = deep.fit_tree(states, actions, labels, 1.0, seed=0)
-    assert shallow._booster.dump_model()["tree_info"][0]["num_leaves"] == 8
+    assert shallow_tree.dump_model()["tree_info"][0]["num_leaves"] == 8
     # Noise labels with 1-example leaves: a depth-100 tree splits down to LightGBM's
     # resolution, one leaf per feature bin, far past what a leaf cap of 2^3 would allow.
     assert tree.dump_model()["tree_info"][0]["num_leaves"] >= 250
