@@ -5,7 +5,11 @@ Acrobot (horizon 2000) and 100 × 30 on Corridor World (horizon 200), under thei
 (``fixed_start=True``: one start state per run). Printed: wall time, env steps, the time
 per iteration split into sampling / labels / fit, and the ratio to the authors' Java +
 WEKA implementation (about 53 s, 47 s and 7 s for these runs on a machine like this one:
-anchors quoted from the project's issue, not measured here).
+anchors quoted from the project's issue, not measured here). Each run is made twice, on
+a vector env in DISABLED autoreset mode (what the learners build: finished rows are
+frozen) and in NEXT_STEP mode (finished rows keep being simulated until the slowest
+row ends), with the ratio: on the deterministic domains from one fixed start both
+modes learn the same policy, so the ratio is the cost of the finished rows alone.
 
 Part 2, policy-evaluation cost: one batch step (Ψ for 50 states × all actions, one
 LightGBM call) against the number of trees in the potential.
@@ -29,6 +33,7 @@ import time
 
 import gymnasium as gym
 import numpy as np
+from gymnasium.vector import AutoresetMode
 
 import pb_envs  # noqa: F401  (registers the env ids)
 from agents import PolicyBoost
@@ -43,8 +48,10 @@ AUTHORS = {  # env id: (trajectories per iteration, seconds of the authors' Java
 CURVE_POINTS = (10, 20, 50, 100)
 
 
-def speed(env_id: str, m: int, iterations: int, seed: int) -> tuple[PolicyBoost, list]:
-    env = gym.make_vec(env_id, num_envs=m, fixed_start=True)
+def speed(
+    env_id: str, m: int, iterations: int, seed: int, mode: AutoresetMode
+) -> tuple[PolicyBoost, list]:
+    env = gym.make_vec(env_id, num_envs=m, fixed_start=True, autoreset_mode=mode)
     learner = PolicyBoost(n_trajectories=m)
     history = learner.learn(env, iterations, seed)
     return learner, history
@@ -82,21 +89,26 @@ def main() -> None:
 
     print("PolicyBoost, paper defaults (η=1, ε=0, depth 100, pools 10/10), authors' protocol")
     print(
-        f"{'env':<22}{'m':>4}{'iters':>6}{'wall s':>9}{'env steps':>12}{'sample s':>10}"
-        f"{'labels s':>10}{'fit s':>8}{'final':>8}{'authors s':>11}{'speed-up':>10}"
+        f"{'env':<22}{'mode':>10}{'m':>4}{'iters':>6}{'wall s':>9}{'env steps':>12}"
+        f"{'sample s':>10}{'labels s':>10}{'fit s':>8}{'final':>8}{'authors s':>11}"
+        f"{'speed-up':>10}{'vs NEXT':>9}"
     )
     learners, histories = {}, {}
     for env_id, (m, authors_seconds) in AUTHORS.items():
-        learner, history = speed(env_id, m, args.iterations, seed=0)
-        learners[env_id], histories[env_id] = learner, history
-        wall = history[-1].wall_time
-        print(
-            f"{env_id:<22}{m:>4}{len(history):>6}{wall:>9.2f}{history[-1].env_steps:>12,}"
-            f"{sum(r.time_sampling for r in history):>10.2f}"
-            f"{sum(r.time_labels for r in history):>10.2f}"
-            f"{sum(r.time_fit for r in history):>8.2f}"
-            f"{history[-1].mean_steps:>8.1f}{authors_seconds:>11.1f}{authors_seconds / wall:>9.1f}x"
-        )
+        walls = {}
+        for mode in (AutoresetMode.NEXT_STEP, AutoresetMode.DISABLED):
+            learner, history = speed(env_id, m, args.iterations, seed=0, mode=mode)
+            learners[env_id], histories[env_id] = learner, history
+            walls[mode] = wall = history[-1].wall_time
+            print(
+                f"{env_id:<22}{mode.value:>10}{m:>4}{len(history):>6}{wall:>9.2f}"
+                f"{history[-1].env_steps:>12,}"
+                f"{sum(r.time_sampling for r in history):>10.2f}"
+                f"{sum(r.time_labels for r in history):>10.2f}"
+                f"{sum(r.time_fit for r in history):>8.2f}{history[-1].mean_steps:>8.1f}"
+                f"{authors_seconds:>11.1f}{authors_seconds / wall:>9.1f}x"
+                f"{walls[AutoresetMode.NEXT_STEP] / wall:>8.2f}x"
+            )
 
     print("\nPolicy evaluation: one batch step, 50 states × all actions, µs per call")
     tree_counts = (1, 10, 25, 50, 100)
