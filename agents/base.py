@@ -312,7 +312,7 @@ def sample_trajectories(
     """Algorithm 1 line 4: m trajectories of the family's behaviour policy, drawn with
     ``rng``; each step stores the family's probability and the preferences."""
 
-    def decide(states: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def decide(states: np.ndarray, rows: np.ndarray) -> tuple[np.ndarray, ...]:
         values = preferences(states)
         actions, probabilities = family.sample(values, rng)
         return actions, probabilities, values

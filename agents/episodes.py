@@ -35,9 +35,13 @@ from pb_core.checks import check_positive_int
 from pb_core.scoring import scoring_of
 from pb_core.trajectory import Trajectory
 
-Decide = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray | None, np.ndarray | None]]
-"""Observations of the running rows ``(n, ...)`` → (actions, stored probabilities or None,
-preferences or None). None probabilities are stored as 1, a deterministic choice."""
+Decide = Callable[
+    [np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray | None, np.ndarray | None]
+]
+"""(observations of the running rows ``(n, ...)``, their row indices) → (actions, stored
+probabilities or None, preferences or None). None probabilities are stored as 1, a
+deterministic choice. A policy of the observations alone ignores the indices; a
+controller that reads the env's state (Ms. Pac-Man's) needs them."""
 
 
 def make_vector_env(env: str | gym.vector.VectorEnv, num_envs: int) -> gym.vector.VectorEnv:
@@ -118,7 +122,7 @@ def run_episodes(
         index = np.flatnonzero(live)
         if len(index):
             states = observations[index]
-            actions, probabilities, preferences = decide(states)
+            actions, probabilities, preferences = decide(states, index)
             # Rows not running get the same valid action every step (a NEXT_STEP env
             # keeps stepping them, so what they do must not depend on their past).
             step_actions[:] = ignored

@@ -56,30 +56,6 @@ from agents.forest import Forest
 LIGHTGBM_MAX_LEAVES = 131072
 
 
-def tree_params(
-    n_examples: int, step_size: float, seed: int, max_depth: int, min_leaf_fraction: float,
-    num_threads: int,
-) -> dict:
-    """The LightGBM parameters of one fit (see the module docstring for the leaf count)."""
-    min_leaf = max(1, math.ceil(min_leaf_fraction * n_examples))
-    return {
-        "objective": "regression",
-        "boosting": "gbdt",
-        "learning_rate": step_size,
-        "boost_from_average": False,
-        "max_depth": max_depth,
-        "num_leaves": int(min(LIGHTGBM_MAX_LEAVES, max(2, math.ceil(n_examples / min_leaf)))),
-        "min_data_in_leaf": min_leaf,
-        "min_sum_hessian_in_leaf": 0.0,
-        "lambda_l2": 0.0,
-        "num_threads": num_threads,
-        "deterministic": True,
-        "force_row_wise": True,
-        "seed": seed,
-        "verbosity": -1,
-    }
-
-
 def fit_one_tree(
     inputs: np.ndarray, labels: np.ndarray, params: dict, categorical: list[int]
 ) -> tuple[lgb.Booster, str]:
@@ -105,7 +81,40 @@ def _with_constant_leaf(text: str, value: float) -> str:
     return "\n".join(lines)
 
 
-class TreePotential:
+class _TreeSettings:
+    """What both potentials keep: Ψ0 and the settings of every tree they fit."""
+
+    def __init__(
+        self, initial_value: float, max_depth: int, min_leaf_fraction: float, num_threads: int
+    ):
+        self.initial_value = float(initial_value)
+        self.max_depth = int(max_depth)
+        self.min_leaf_fraction = float(min_leaf_fraction)
+        self.num_threads = int(num_threads)
+
+    def tree_params(self, labels: np.ndarray, step_size: float, seed: int) -> dict:
+        """The LightGBM parameters of one fit on ``labels`` (module docstring: the leaves)."""
+        n_examples = len(labels)
+        min_leaf = max(1, math.ceil(self.min_leaf_fraction * n_examples))
+        return {
+            "objective": "regression",
+            "boosting": "gbdt",
+            "learning_rate": step_size,
+            "boost_from_average": False,
+            "max_depth": self.max_depth,
+            "num_leaves": int(min(LIGHTGBM_MAX_LEAVES, max(2, math.ceil(n_examples / min_leaf)))),
+            "min_data_in_leaf": min_leaf,
+            "min_sum_hessian_in_leaf": 0.0,
+            "lambda_l2": 0.0,
+            "num_threads": self.num_threads,
+            "deterministic": True,
+            "force_row_wise": True,
+            "seed": seed,
+            "verbosity": -1,
+        }
+
+
+class TreePotential(_TreeSettings):
     """Ψ over ``n_actions`` discrete actions, grown one tree at a time."""
 
     def __init__(
@@ -116,23 +125,13 @@ class TreePotential:
         min_leaf_fraction: float = 0.005,
         num_threads: int = 1,
     ):
+        super().__init__(initial_value, max_depth, min_leaf_fraction, num_threads)
         self.n_actions = int(n_actions)
-        self.initial_value = float(initial_value)
-        self.max_depth = int(max_depth)
-        self.min_leaf_fraction = float(min_leaf_fraction)
-        self.num_threads = int(num_threads)
         self._forest = Forest()
 
     @property
     def n_trees(self) -> int:
         return self._forest.n_trees
-
-    def tree_params(self, labels: np.ndarray, step_size: float, seed: int) -> dict:
-        """The LightGBM parameters of one fit on ``labels``."""
-        return tree_params(
-            len(labels), step_size, seed, self.max_depth, self.min_leaf_fraction,
-            self.num_threads,
-        )
 
     def features(self, states: np.ndarray, actions: np.ndarray) -> np.ndarray:
         """The model's input rows: the raw state features, then the action."""
@@ -192,7 +191,7 @@ class TreePotential:
         return self._forest.predict_actions(states, self.n_actions, since, until)
 
 
-class VectorTreePotential:
+class VectorTreePotential(_TreeSettings):
     """Ψ(s) in R^k for continuous actions: one forest per action dimension (module docstring)."""
 
     def __init__(
@@ -203,11 +202,8 @@ class VectorTreePotential:
         min_leaf_fraction: float = 0.005,
         num_threads: int = 1,
     ):
+        super().__init__(initial_value, max_depth, min_leaf_fraction, num_threads)
         self.n_outputs = int(n_outputs)
-        self.initial_value = float(initial_value)
-        self.max_depth = int(max_depth)
-        self.min_leaf_fraction = float(min_leaf_fraction)
-        self.num_threads = int(num_threads)
         self._forests = [Forest() for _ in range(self.n_outputs)]
 
     @property
@@ -222,10 +218,7 @@ class VectorTreePotential:
         and add η_t·h_t to Ψ; an all-zero column fits h_t,k ≡ 0 (a constant zero tree)."""
         states = np.asarray(states, dtype=np.float64).reshape(len(labels), -1)
         labels = np.asarray(labels, dtype=np.float64).reshape(len(states), self.n_outputs)
-        params = tree_params(
-            len(states), step_size, seed, self.max_depth, self.min_leaf_fraction,
-            self.num_threads,
-        )
+        params = self.tree_params(labels, step_size, seed)
         for forest, column in zip(self._forests, labels.T, strict=True):
             forest.append(fit_one_tree(states, column, params, [])[1])
 

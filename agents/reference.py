@@ -7,9 +7,11 @@ The project's one controller protocol (the Ms. Pac-Man controllers of
 - ``Controller(env, seed=None)``: built for the env it drives (a single env or a vector
   env: it reads the action space, or more of the env if it needs to); its random draws
   come from a generator seeded with ``seed``; a deterministic controller ignores it.
-- ``act(observations, deterministic=False)``: the actions for the batch of observations
-  the env just returned, ``(n,)``. ``deterministic`` is accepted for the common
-  interface with the learners; a controller has no other mode.
+- ``act(observations, deterministic=False, rows=None)``: the actions for a batch of
+  observations the env just returned, ``(n,)``; ``rows`` says which of the env's rows
+  they are (None: all of them, in order), for a controller that reads the env's state
+  beyond the observation (Ms. Pac-Man's read the game). ``deterministic`` is accepted
+  for the common interface with the learners; a controller has no other mode.
 
 ``CONTROLLERS`` names them; ``CONTROLLER_ENVS`` says which env ids each fits.
 """
@@ -38,7 +40,9 @@ class RandomPolicy:
         self.action_space = _discrete_space(env)
         self.rng = np.random.default_rng(seed)
 
-    def act(self, observations: np.ndarray, deterministic: bool = False) -> np.ndarray:
+    def act(
+        self, observations: np.ndarray, deterministic: bool = False, rows: Any = None
+    ) -> np.ndarray:
         n = len(observations)
         return self.action_space.start + self.rng.integers(0, self.action_space.n, size=n)
 
@@ -54,7 +58,9 @@ class CorridorNearerExitPolicy:
     def __init__(self, env: Any, seed: int | None = None):
         self.action_space = _discrete_space(env, 2)
 
-    def act(self, observations: np.ndarray, deterministic: bool = False) -> np.ndarray:
+    def act(
+        self, observations: np.ndarray, deterministic: bool = False, rows: Any = None
+    ) -> np.ndarray:
         position = np.asarray(observations, dtype=np.float64)[:, 0]
         return (position >= self.MIDDLE).astype(np.int64)  # 0 = left, 1 = right
 
@@ -69,7 +75,9 @@ class MountainCarVelocityPolicy:
     def __init__(self, env: Any, seed: int | None = None):
         self.action_space = _discrete_space(env, 3)
 
-    def act(self, observations: np.ndarray, deterministic: bool = False) -> np.ndarray:
+    def act(
+        self, observations: np.ndarray, deterministic: bool = False, rows: Any = None
+    ) -> np.ndarray:
         velocity = np.asarray(observations, dtype=np.float64)[:, 1]
         return np.where(velocity >= 0.0, 2, 0).astype(np.int64)  # 2 = right, 0 = left
 

@@ -75,7 +75,7 @@ def greedy_steps(learner: PolicyBoost, env_id: str) -> float:
     """Mean steps of the greedy policy from the optimum's 200 start states."""
     env = gym.make_vec(env_id, num_envs=200)
     greedy = run_episodes(
-        env, lambda obs: (learner.act(obs, deterministic=True), None, None), 200, seed=0
+        env, lambda obs, rows: (learner.act(obs, deterministic=True), None, None), 200, seed=0
     )
     return float(np.mean([t.headline for t in greedy]))
 

@@ -30,6 +30,8 @@ def rollout(
     env = make_vector_env(env_id, min(num_envs, episodes))
     try:
         policy = make_controller(controller, env_id, env, controller_seed)
-        return run_episodes(env, lambda obs: (policy.act(obs), None, None), episodes, env_seed)
+        return run_episodes(
+            env, lambda obs, rows: (policy.act(obs, rows=rows), None, None), episodes, env_seed
+        )
     finally:
         env.close()

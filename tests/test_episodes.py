@@ -60,12 +60,17 @@ class CountdownVectorEnv(VectorEnv):
         return observations, rewards, terminated, truncated, {"goal_reached": goal}
 
 
+def zeros(observations, rows):
+    """Action 0 in every running row."""
+    return np.zeros(len(observations), dtype=np.int64), None, None
+
+
 @pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.DISABLED])
 def test_every_episode_is_a_whole_countdown_in_episode_order(mode):
     env = CountdownVectorEnv(3, mode)
     seen = []
 
-    def decide(observations):
+    def decide(observations, rows):
         seen.append(len(observations))
         return np.zeros(len(observations), dtype=np.int64), None, None
 
@@ -84,7 +89,7 @@ def test_every_episode_is_a_whole_countdown_in_episode_order(mode):
 
 def test_a_disabled_env_is_stepped_only_while_some_row_runs():
     env = CountdownVectorEnv(4, AutoresetMode.DISABLED)
-    trajectories = run_episodes(env, lambda o: (np.zeros(len(o), np.int64), None, None), 4, seed=0)
+    trajectories = run_episodes(env, zeros, 4, seed=0)
     # No step beyond the longest episode, and finished rows are frozen in every step.
     assert len(env.stepped_rows) == max(t.length for t in trajectories)
     lengths = np.array([t.length for t in trajectories])
@@ -95,7 +100,7 @@ def test_a_disabled_env_is_stepped_only_while_some_row_runs():
 def test_every_recorded_step_is_a_real_mountain_car_transition(mode):
     env = gym.make_vec("MountainCar-PB-v0", num_envs=3, autoreset_mode=mode)
     controller = MountainCarVelocityPolicy(env)
-    trajectories = run_episodes(env, lambda o: (controller.act(o), None, None), 8, seed=2)
+    trajectories = run_episodes(env, lambda o, rows: (controller.act(o), None, None), 8, seed=2)
     dynamics = env.unwrapped.dynamics
     for t in trajectories:
         assert t.goal_reached and t.terminated and t.length < 2000
@@ -115,7 +120,8 @@ def test_both_autoreset_modes_start_from_the_same_first_resets():
     for mode in (AutoresetMode.NEXT_STEP, AutoresetMode.DISABLED):
         env = gym.make_vec("MountainCar-PB-v0", num_envs=3, autoreset_mode=mode)
         act = MountainCarVelocityPolicy(env).act
-        firsts.append(run_episodes(env, lambda o, act=act: (act(o), None, None), 6, seed=2)[:3])
+        episodes = run_episodes(env, lambda o, rows, act=act: (act(o), None, None), 6, seed=2)
+        firsts.append(episodes[:3])
     for a, b in zip(*firsts, strict=True):
         assert np.array_equal(a.states, b.states) and np.array_equal(a.actions, b.actions)
 
@@ -141,4 +147,4 @@ def test_a_bad_env_is_a_clear_error(env, message):
 def test_a_bad_episode_count_is_a_clear_error():
     env = CountdownVectorEnv(2, AutoresetMode.DISABLED)
     with pytest.raises(ValueError, match=r"^invalid n_episodes 0: expected an int >= 1$"):
-        run_episodes(env, lambda o: (np.zeros(len(o), np.int64), None, None), 0)
+        run_episodes(env, zeros, 0)

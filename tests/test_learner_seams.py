@@ -71,7 +71,7 @@ def test_a_pacman_game_over_is_not_a_goal():
     env = make_vector_env(pb_envs.PACMAN_ID, 30)
     assert env.metadata["episode_scoring"] == GAME_SCORE
     rng = np.random.default_rng(0)
-    games = run_episodes(env, lambda o: (rng.integers(0, 5, len(o)), None, None), 30, seed=0)
+    games = run_episodes(env, lambda o, rows: (rng.integers(0, 5, len(o)), None, None), 30, seed=0)
     # Random play almost never clears the level (0% of 1,000 games in the reference
     # benchmark): every one of these games ended by a game over or the level clock.
     assert all(not g.goal_reached for g in games)
@@ -93,3 +93,13 @@ def test_rollout_seeds_the_env_and_the_controller_apart():
     assert rollout("CorridorWorld-PB-v0", "random", 6, seed=1, num_envs=6)[3].length == (
         episodes[3].length
     )
+
+
+def test_rollout_runs_the_pacman_controllers_on_the_running_rows():
+    # 7 games on 3 rows: rows finish at different times, so the controllers are asked
+    # about a subset of the env's games and must read exactly those.
+    games = rollout(pb_envs.PACMAN_ID, "greedy", 7, seed=0, num_envs=3)
+    assert len(games) == 7
+    scores = [g.headline for g in games]
+    # The greedy controller scores about 2,750 (1,000 games in the reference benchmark).
+    assert 1500 < np.mean(scores) < 4000 and all(g.terminated or g.truncated for g in games)

@@ -178,15 +178,21 @@ def test_vector_env_with_one_row_equals_the_single_env(decision):
     assert_traces_equal(single, trace)
 
 
-def test_vector_env_next_step_autoreset():
+def one_pill_from_clearing(rows: int, row: int) -> PacManVectorEnv:
+    """A vector env reset with seed 0 whose ``row`` stands one node right of the top-left
+    pill, the only pill left: moving LEFT clears the level."""
     m = maze()
-    vector = PacManVectorEnv(3)
+    vector = PacManVectorEnv(rows)
     vector.reset(seed=0)
-    # Row 1: one node right of the top-left pill, the only pill left.
-    vector.game.pills[1, :-1] = False
-    vector.game.pills[1, 0] = True
-    vector.game.pills_left[1] = 1
-    vector.game.pacman[1] = m.neighbour[m.pill_nodes[0], RIGHT]
+    vector.game.pills[row, :-1] = False
+    vector.game.pills[row, 0] = True
+    vector.game.pills_left[row] = 1
+    vector.game.pacman[row] = m.neighbour[m.pill_nodes[0], RIGHT]
+    return vector
+
+
+def test_vector_env_next_step_autoreset():
+    vector = one_pill_from_clearing(3, row=1)
     obs, reward, terminated, truncated, info = vector.step(np.array([LEFT, LEFT, LEFT]))
     assert terminated.tolist() == [False, True, False] and reward[1] == 10
     obs, reward, terminated, truncated, info = vector.step(np.array([RIGHT, RIGHT, RIGHT]))
@@ -337,13 +343,7 @@ def test_vector_goal_reached_marks_the_rows_that_cleared_the_level():
 
 
 def test_vector_goal_reached_with_next_step_autoreset():
-    m = maze()
-    vector = PacManVectorEnv(3)
-    vector.reset(seed=0)
-    vector.game.pills[1, :-1] = False
-    vector.game.pills[1, 0] = True
-    vector.game.pills_left[1] = 1
-    vector.game.pacman[1] = m.neighbour[m.pill_nodes[0], RIGHT]
+    vector = one_pill_from_clearing(3, row=1)
     *_, info = vector.step(np.array([LEFT, LEFT, LEFT]))
     assert info["goal_reached"].tolist() == [False, True, False]
     *_, info = vector.step(np.array([LEFT, LEFT, LEFT]))  # row 1 restarts: no goal

@@ -18,7 +18,7 @@ from pb_envs.reference import optimal_steps
 
 
 def _episodes(env, controller, n, seed):
-    return run_episodes(env, lambda obs: (controller.act(obs), None, None), n, seed=seed)
+    return run_episodes(env, lambda obs, rows: (controller.act(obs), None, None), n, seed=seed)
 
 
 def test_every_reference_controller_names_its_envs():

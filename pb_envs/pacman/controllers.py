@@ -84,11 +84,15 @@ class PacManController(abc.ABC):
             )
         self.env = env
 
-    def act(self, observations: np.ndarray, deterministic: bool = False) -> np.ndarray:
+    def act(
+        self, observations: np.ndarray, deterministic: bool = False, rows: Any = None
+    ) -> np.ndarray:
         # The env's reset replaces its game, so it is looked up on every call.
         state = self.env.unwrapped.game
         if state is None:
             raise RuntimeError("call reset() on the env before act(): it reads the env's game")
+        if rows is not None:
+            state = state.take(np.asarray(rows))
         if len(observations) != len(state):
             raise ValueError(
                 f"invalid observations of {len(observations)} rows: expected a batch of "
