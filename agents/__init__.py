@@ -11,6 +11,7 @@ import os
 from typing import Any
 
 from agents.base import IterationRecord, Learner, read_learner_document
+from agents.configs import named_params
 from agents.lspi import LSPI
 from agents.nppg import NPPG
 from agents.policyboost import PolicyBoost
@@ -28,10 +29,18 @@ LEARNERS: dict[str, type[Learner]] = {
 """Every learner by name."""
 
 
-def make(name: str, **params: Any) -> Learner:
-    """A learner by name, with its hyperparameters as keyword arguments."""
+def make(
+    name: str, config: str | None = None, env_id: str | None = None, **params: Any
+) -> Learner:
+    """A learner by name, with its hyperparameters as keyword arguments.
+
+    ``config`` names one of its configurations (:mod:`agents.configs`; ``env_id`` picks
+    the env's table of a per-env one); ``params`` override the configuration's values.
+    """
     if name not in LEARNERS:
         raise ValueError(f"unknown learner {name!r}: expected one of {', '.join(sorted(LEARNERS))}")
+    if config is not None:
+        params = {**named_params(name, config, env_id), **params}
     return LEARNERS[name](**params)
 
 

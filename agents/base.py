@@ -117,9 +117,10 @@ def read_learner_document(path: str | os.PathLike) -> dict[str, Any]:
             document = json.load(stream)
     except json.JSONDecodeError as error:
         raise ValueError(f"invalid learner file {str(path)!r}: not JSON ({error})") from None
-    if not isinstance(document, dict) or "learner" not in document or "params" not in document:
+    required = ("learner", "params", "observation_shape", "state")
+    if not isinstance(document, dict) or not all(key in document for key in required):
         raise ValueError(
-            f"invalid learner file {str(path)!r}: expected 'learner' and 'params' keys"
+            f"invalid learner file {str(path)!r}: expected the keys {', '.join(required)}"
         )
     if document.get("format_version") != FORMAT_VERSION:
         raise ValueError(
@@ -145,6 +146,8 @@ class Learner(ABC):
     random_streams: ClassVar[int] = 0
     n_trajectories: int
     family: PolicyFamily
+    observation_shape: tuple[int, ...] | None = None
+    """The shape of one observation of the env the learner was trained on."""
 
     def get_params(self) -> dict[str, Any]:
         """The constructor's hyperparameters, read back from the attributes of their names."""
@@ -175,6 +178,7 @@ class Learner(ABC):
         seed = check_seed(seed)
         iterations = check_positive_int("iterations", iterations)
         env = make_vector_env(env, self._num_envs())
+        self.observation_shape = tuple(env.single_observation_space.shape)
         env_seed, action_seed, *own_seeds, act_seed = np.random.SeedSequence(seed).spawn(
             3 + self.random_streams
         )
@@ -221,7 +225,7 @@ class Learner(ABC):
         """β(·|s), the policy as sampled (exploration included), ``(n, n_actions)``."""
         if not isinstance(self.family, DiscreteFamily):
             raise TypeError("behaviour_probabilities is defined for discrete actions only")
-        return self.family.distribution(self._preferences(np.asarray(observations, np.float64)))
+        return self.family.distribution(self._preferences(self._checked(observations)))
 
     def act(
         self,
@@ -235,7 +239,7 @@ class Learner(ABC):
         (never a training stream: see the module docstring), and from a generator seeded
         with 0 after ``load``, so they are reproducible.
         """
-        preferences = self._preferences(np.asarray(observations, dtype=np.float64))
+        preferences = self._preferences(self._checked(observations))
         if deterministic:
             return self.family.greedy(preferences)
         if rng is None:
@@ -243,6 +247,18 @@ class Learner(ABC):
                 self._evaluation_rng = np.random.default_rng(0)
             rng = self._evaluation_rng
         return self.family.sample(preferences, rng)[0]
+
+    def _checked(self, observations: Any) -> np.ndarray:
+        """A batch of observations of the trained-on shape as float64, or the one-line error."""
+        shape = self._trained(self.observation_shape)
+        array = np.asarray(observations, dtype=np.float64)
+        if array.shape[1:] != shape or array.ndim != len(shape) + 1:
+            expected = ", ".join(["n", *map(str, shape)])
+            raise ValueError(
+                f"invalid observations of shape {array.shape}: expected ({expected}), a batch "
+                "of the observations the learner was trained on"
+            )
+        return array
 
     # ----- persistence -------------------------------------------------------------
 
@@ -261,6 +277,7 @@ class Learner(ABC):
                 "format_version": FORMAT_VERSION,
                 "learner": self.name,
                 "params": self.get_params(),
+                "observation_shape": list(self._trained(self.observation_shape)),
                 "state": self._state(),
             },
         )
@@ -274,6 +291,7 @@ class Learner(ABC):
                 f"not {cls.name!r} (use agents.load to dispatch on the name)"
             )
         learner = cls(**document["params"])
+        learner.observation_shape = tuple(int(k) for k in document["observation_shape"])
         learner._restore(document["state"])
         return learner
 

@@ -24,6 +24,7 @@ separately; whether a termination reached the goal is the env's declared
 
 from __future__ import annotations
 
+import importlib
 from collections.abc import Callable
 
 import gymnasium as gym
@@ -47,6 +48,9 @@ controller that reads the env's state (Ms. Pac-Man's) needs them."""
 def make_vector_env(env: str | gym.vector.VectorEnv, num_envs: int) -> gym.vector.VectorEnv:
     """The env a learner runs on: a registered id becomes a DISABLED-autoreset vector env.
 
+    ``"module:id"`` (Gymnasium's form, e.g. ``"pb_envs:CorridorWorld-PB-v0"``) imports the
+    module first, which registers its ids.
+
     An id with a ``vector_entry_point`` gets its native vector env, which must accept the
     ``autoreset_mode`` keyword (every ``pb_envs`` env does); any other id gets Gymnasium's
     ``SyncVectorEnv``. A ``VectorEnv`` is used as it is.
@@ -55,11 +59,15 @@ def make_vector_env(env: str | gym.vector.VectorEnv, num_envs: int) -> gym.vecto
         return env
     if not isinstance(env, str):
         raise ValueError(f"invalid env {env!r}: expected an env id or a gymnasium VectorEnv")
+    if ":" in env:
+        # Gymnasium's "module:id" form: importing the module registers the id.
+        module, env = env.split(":", 1)
+        importlib.import_module(module)
     if env not in gym.registry:
         known = ", ".join(sorted(i for i in gym.registry if "-PB-" in i)) or "none"
         raise ValueError(
-            f"unknown env id {env!r}: expected a registered id (import pb_envs first); "
-            f"PolicyBoost Bench ids registered: {known}"
+            f"unknown env id {env!r}: expected a registered id (import pb_envs first, or "
+            f"pass 'pb_envs:{env}'); PolicyBoost Bench ids registered: {known}"
         )
     if gym.spec(env).vector_entry_point is not None:
         return gym.make_vec(

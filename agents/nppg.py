@@ -42,9 +42,9 @@ from typing import Any, ClassVar
 import numpy as np
 
 from agents.gibbs import GibbsTreeLearner
-from agents.policies import DifferentiableFamily, GibbsFamily
+from agents.policies import SAMPLINGS, DifferentiableFamily, GibbsFamily
 from agents.potential import TreePotential
-from pb_core.checks import check_number, check_positive_int
+from pb_core.checks import check_choice, check_number, check_positive_int
 from pb_core.trajectory import Trajectory
 
 
@@ -84,6 +84,8 @@ class NPPG(GibbsTreeLearner):
 
     - ``step_size`` η > 0 (0.1): the t-th tree gets η/√t;
     - ``epsilon`` ε in [0, 1] (0.2), ε-greedy exploration;
+    - ``sampling``: ``"gibbs"`` (draws from the Gibbs policy) or ``"greedy"`` (argmax Ψ,
+      ties uniform: the authors' sampler, :class:`agents.policies.GibbsFamily`);
     - ``stationary_rate`` in (0, 1] (0.7): the share of the horizon whose last steps
       give examples;
     - ``n_trajectories`` m (50), sampled per iteration;
@@ -99,6 +101,7 @@ class NPPG(GibbsTreeLearner):
         self,
         step_size: float = 0.1,
         epsilon: float = 0.2,
+        sampling: str = "gibbs",
         stationary_rate: float = 0.7,
         n_trajectories: int = 50,
         tree_depth: int = 100,
@@ -116,7 +119,8 @@ class NPPG(GibbsTreeLearner):
             "min_leaf_fraction", min_leaf_fraction, 0.0, 1.0, open_low=True
         )
         self.num_threads = check_positive_int("num_threads", num_threads)
-        self.family = GibbsFamily(self.epsilon)
+        self.sampling = check_choice("sampling", sampling, SAMPLINGS)
+        self.family = GibbsFamily(self.epsilon, self.sampling)
         self.potential: TreePotential | None = None
 
     # ----- learning ----------------------------------------------------------------

@@ -31,6 +31,8 @@ from abc import ABC, abstractmethod
 
 import numpy as np
 
+from pb_core.checks import check_choice
+
 
 def softmax(preferences: np.ndarray) -> np.ndarray:
     """exp Ψ / Σ exp Ψ over the last axis, shifted by the maximum for stability."""
@@ -101,25 +103,64 @@ class DifferentiableFamily(PolicyFamily):
         """∂ log β(a_t|s_t)/∂Ψ at the taken actions."""
 
 
+SAMPLINGS = ("gibbs", "greedy")
+
+
 class GibbsFamily(DiscreteFamily, DifferentiableFamily):
     """The Gibbs (softmax) policy with ε-greedy exploration (paper, section 2.3):
 
-        π(a|s) = exp Ψ(s, a) / Σ_b exp Ψ(s, b),      β(a|s) = (1 - ε)·π(a|s) + ε/|A|.
+        π(a|s) = exp Ψ(s, a) / Σ_b exp Ψ(s, b).
 
-    Ψ(s, a) here is the preference of the taken action a_t; the derivatives are with
-    respect to it:
+    How actions are drawn, ``sampling``:
+
+    - ``"gibbs"`` (the paper's text): a ~ β = (1 - ε)·π + ε/|A|; the stored probability
+      of each step is β(a_t|s_t), the probability with which a_t was drawn.
+    - ``"greedy"`` (the authors' code): with probability 1 - ε, argmax_a Ψ(s, a) with
+      ties broken uniformly at random (so a uniformly random action while Ψ is
+      constant, before the first tree); with probability ε, a uniformly random action.
+      The stored probability is π(a_t|s_t), the Gibbs probability of the action taken,
+      not the probability with which it was chosen, as the authors' code stored it. The
+      behaviour distribution (``distribution``, ``probabilities``) is then the true
+      choice distribution: (1 - ε) split evenly among the maximisers, plus ε/|A|.
+
+    Draws: ``"gibbs"`` takes one uniform per row; ``"greedy"`` one uniform per row for the
+    tie-break and, when ε > 0, first one per row for the exploration coin and one for the
+    random action.
+
+    The derivatives are those of the Gibbs policy with ε-greedy exploration under either
+    sampling (the labels treat a greedy sampler's trajectories as the Gibbs policy's, as
+    the authors did), with respect to Ψ(s_t, a_t) of the taken action:
 
         ∂π(a_t|s_t)/∂Ψ(s_t, a_t) = π(1 - π)                          (Eq. 3)
-        ∂ log β(a_t|s_t)/∂Ψ(s_t, a_t) = (1 - ε)·π(1 - π)/β,
+        ∂ log β(a_t|s_t)/∂Ψ(s_t, a_t) = (1 - ε)·π(1 - π)/β,   β = (1 - ε)·π + ε/|A|,
 
     which is 1 - π at ε = 0.
     """
 
-    def __init__(self, epsilon: float = 0.0):
+    def __init__(self, epsilon: float = 0.0, sampling: str = "gibbs"):
         self.epsilon = float(epsilon)
+        self.sampling = check_choice("sampling", sampling, SAMPLINGS)
 
     def distribution(self, preferences: np.ndarray) -> np.ndarray:
+        if self.sampling == "greedy":
+            return EpsilonGreedyFamily(self.epsilon).distribution(preferences)
         return self.explore(softmax(preferences))
+
+    def sample(
+        self, preferences: np.ndarray, rng: np.random.Generator
+    ) -> tuple[np.ndarray, np.ndarray]:
+        if self.sampling == "gibbs":
+            return super().sample(preferences, rng)
+        n, n_actions = preferences.shape
+        exploring = rng.random(n) < self.epsilon if self.epsilon > 0 else None
+        random_actions = rng.integers(0, n_actions, size=n) if self.epsilon > 0 else None
+        best = preferences == preferences.max(axis=1, keepdims=True)
+        # The k-th maximiser of each row, k uniform among the row's maximisers.
+        pick = (rng.random(n) * best.sum(axis=1)).astype(np.int64)
+        actions = (np.cumsum(best, axis=1) > pick[:, None]).argmax(axis=1)
+        if exploring is not None:
+            actions = np.where(exploring, random_actions, actions)
+        return actions, self.policy_probabilities(preferences, actions)
 
     def explore(self, policy: np.ndarray) -> np.ndarray:
         """β from π: (1 - ε)·π + ε/|A|, for whole distributions ``(n, A)``."""
@@ -129,7 +170,7 @@ class GibbsFamily(DiscreteFamily, DifferentiableFamily):
         return softmax(preferences)[np.arange(len(actions)), actions]
 
     def behaviour_of(self, policy_probs: np.ndarray, n_actions: int) -> np.ndarray:
-        """β(a_t|s_t) from π(a_t|s_t)."""
+        """β(a_t|s_t) = (1 - ε)·π(a_t|s_t) + ε/|A|, the Gibbs behaviour of Eq. 6."""
         return (1.0 - self.epsilon) * policy_probs + self.epsilon / n_actions
 
     def gradient(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:

@@ -74,7 +74,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from agents.gibbs import GibbsTreeLearner
-from agents.policies import GibbsFamily, softmax
+from agents.policies import SAMPLINGS, GibbsFamily, softmax
 from agents.pools import BestPool, ReservoirPool
 from agents.potential import TreePotential
 from pb_core.checks import check_choice, check_number, check_positive_int
@@ -153,6 +153,9 @@ class PolicyBoost(GibbsTreeLearner):
 
     - ``step_size`` η (> 0), the same for every iteration;
     - ``epsilon`` ε in [0, 1], ε-greedy exploration;
+    - ``sampling``: how line 4 draws actions, ``"gibbs"`` (from the Gibbs policy, as the
+      paper writes it) or ``"greedy"`` (argmax Ψ, ties uniform, as the authors' code
+      ran; see :class:`agents.policies.GibbsFamily` for what each stores as p_t);
     - ``tree_depth``, LightGBM's ``max_depth`` (see :mod:`agents.potential`);
     - ``pool_best`` b and ``pool_uniform`` u, the pool sizes (>= 0);
     - ``n_trajectories`` m (>= 1), trajectories sampled per iteration;
@@ -183,6 +186,7 @@ class PolicyBoost(GibbsTreeLearner):
         self,
         step_size: float = 1.0,
         epsilon: float = 0.0,
+        sampling: str = "gibbs",
         tree_depth: int = 100,
         pool_best: int = 10,
         pool_uniform: int = 10,
@@ -212,7 +216,8 @@ class PolicyBoost(GibbsTreeLearner):
             raise ValueError(
                 "invalid demonstrations: expected a list of pb_core.trajectory.Trajectory"
             )
-        self.family = GibbsFamily(self.epsilon)
+        self.sampling = check_choice("sampling", sampling, SAMPLINGS)
+        self.family = GibbsFamily(self.epsilon, self.sampling)
         self.potential: TreePotential | None = None
         self._best: BestPool | None = None
         self._uniform: ReservoirPool | None = None

@@ -30,7 +30,7 @@ M = 50
 
 
 def run(learner: str, env_id: str, iterations: int, seed: int) -> tuple[float, float]:
-    params = named_params(learner, env_id) if env_id in available(learner) else {}
+    params = named_params(learner, "tuned", env_id) if "tuned" in available(learner) else {}
     history = agents.make(learner, n_trajectories=M, **params).learn(env_id, iterations, seed)
     return history[-1].wall_time / iterations, history[-1].mean_steps
 

@@ -21,7 +21,7 @@ def test_unknown_learner_names_are_clear_errors():
     with pytest.raises(ValueError, match="unknown learner 'sarsa-lambda': expected one of"):
         agents.make("sarsa-lambda")
     with pytest.raises(ValueError, match="unknown learner 'q'"):
-        named_params("q", "MountainCar-PB-v0")
+        named_params("q", "tuned", "MountainCar-PB-v0")
 
 
 @pytest.mark.parametrize(
@@ -75,23 +75,33 @@ def test_save_and_load_round_trip_exactly_through_agents_load(name, tmp_path):
     assert np.allclose(learner.behaviour_probabilities(states).sum(axis=1), 1.0, atol=1e-12)
 
 
-def test_nppg_named_configurations_are_the_papers():
-    assert set(available("nppg")) == {"MountainCar-PB-v0", "Acrobot-PB-v0", "CorridorWorld-PB-v0"}
-    assert named_params("nppg", "MountainCar-PB-v0") == {
+def test_nppg_named_configurations_are_the_papers_and_the_authors():
+    assert available("nppg") == ("tuned", "authors")
+    assert named_params("nppg", "tuned", "MountainCar-PB-v0") == {
         "step_size": 0.1, "epsilon": 0.2, "stationary_rate": 0.7,
     }
-    assert named_params("nppg", "Acrobot-PB-v0") == {
+    assert named_params("nppg", "tuned", "Acrobot-PB-v0") == {
         "step_size": 0.08, "epsilon": 0.1, "stationary_rate": 0.3,
     }
-    assert named_params("nppg", "CorridorWorld-PB-v0") == {
+    assert named_params("nppg", "tuned", "CorridorWorld-PB-v0") == {
         "step_size": 0.05, "epsilon": 0.1, "stationary_rate": 0.5,
     }
-    learner = agents.make("nppg", **named_params("nppg", "Acrobot-PB-v0"))
-    assert learner.step_size == 0.08
+    # The authors' code: the same settings through the greedy sampler, m = 30 on Corridor.
+    assert named_params("nppg", "authors", "CorridorWorld-PB-v0") == {
+        "sampling": "greedy", "step_size": 0.05, "epsilon": 0.1, "stationary_rate": 0.5,
+        "n_trajectories": 30,
+    }
+    learner = agents.make("nppg", config="authors", env_id="Acrobot-PB-v0")
+    assert (learner.step_size, learner.epsilon, learner.sampling) == (0.08, 0.1, "greedy")
+    assert learner.n_trajectories == 50
 
 
 def test_missing_named_configurations_are_clear_errors():
-    with pytest.raises(ValueError, match="no named configuration of 'nppg' for 'PacMan-PB-v0'"):
-        named_params("nppg", "PacMan-PB-v0")
+    with pytest.raises(ValueError, match="invalid env_id 'PacMan-PB-v0' for configuration "
+                                         "'tuned' of 'nppg': it is set per env"):
+        named_params("nppg", "tuned", "PacMan-PB-v0")
+    with pytest.raises(ValueError, match="unknown configuration 'best' of 'nppg': expected "
+                                         "one of tuned, authors"):
+        agents.make("nppg", config="best")
     with pytest.raises(ValueError, match="'sarsa' has no named configurations"):
-        named_params("sarsa", "MountainCar-PB-v0")
+        named_params("sarsa", "tuned", "MountainCar-PB-v0")

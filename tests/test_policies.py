@@ -99,3 +99,45 @@ def test_gaussian_samples_are_clipped_to_the_box_and_greedy_is_the_mean():
 
 def test_softmax_is_shift_invariant_and_stable():
     assert np.allclose(softmax(np.array([[1000.0, 1001.0]])), softmax(np.array([[0.0, 1.0]])))
+
+
+def test_greedy_sampling_takes_the_argmax_and_stores_the_gibbs_probability():
+    family = GibbsFamily(0.0, sampling="greedy")
+    preferences = np.array([[0.0, 2.0, 1.0], [3.0, -1.0, 0.0]])
+    actions, stored = family.sample(preferences, np.random.default_rng(0))
+    assert actions.tolist() == [1, 0]
+    # p_t is π(a_t|s_t), the Gibbs probability of the action taken, not 1.
+    assert np.allclose(stored, softmax(preferences)[[0, 1], [1, 0]])
+    assert np.array_equal(family.distribution(preferences), [[0, 1, 0], [1, 0, 0]])
+
+
+def test_greedy_sampling_breaks_ties_uniformly_and_is_uniform_on_a_constant_potential():
+    family = GibbsFamily(0.0, sampling="greedy")
+    tied = np.repeat([[1.0, 5.0, 5.0, 0.0]], 20000, axis=0)
+    actions, stored = family.sample(tied, np.random.default_rng(1))
+    counts = np.bincount(actions, minlength=4) / len(actions)
+    # 20,000 draws of a fair coin between actions 1 and 2: sd 0.0035.
+    assert counts[0] == 0 and counts[3] == 0 and abs(counts[1] - 0.5) < 0.015
+    constant = np.ones((20000, 3))  # Ψ0 before the first tree
+    actions, stored = family.sample(constant, np.random.default_rng(2))
+    assert np.allclose(np.bincount(actions) / len(actions), 1 / 3, atol=0.015)
+    assert np.allclose(stored, 1 / 3)
+
+
+def test_greedy_sampling_explores_with_probability_epsilon():
+    family = GibbsFamily(0.3, sampling="greedy")
+    preferences = np.repeat([[0.0, 4.0]], 20000, axis=0)
+    actions, _ = family.sample(preferences, np.random.default_rng(3))
+    # Action 0 only when exploring and the random action is 0: 0.3 · 0.5.
+    assert abs(np.mean(actions == 0) - 0.15) < 0.01
+    assert np.allclose(family.distribution(preferences[:1]), [[0.15, 0.85]])
+    # The labels see the Gibbs policy with ε whichever sampler drew the actions.
+    gibbs = GibbsFamily(0.3)
+    assert np.array_equal(family.log_gradient(preferences[:2], np.array([0, 1])),
+                          gibbs.log_gradient(preferences[:2], np.array([0, 1])))
+
+
+def test_an_unknown_sampling_is_a_clear_error():
+    with pytest.raises(ValueError, match=r"^invalid sampling 'thompson': expected one of "
+                                         r"'gibbs', 'greedy'$"):
+        GibbsFamily(0.0, sampling="thompson")

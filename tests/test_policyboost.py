@@ -286,11 +286,34 @@ def test_unknown_learner_and_bad_seed_and_unknown_env_are_clear_errors():
         PolicyBoost().act(np.zeros((1, 1)))
 
 
+def test_observations_of_the_wrong_shape_are_a_clear_error_not_lightgbms():
+    learner = agents.make("policyboost", n_trajectories=5)
+    learner.learn("MountainCar-PB-v0", 2, seed=0)
+    message = (r"^invalid observations of shape \(4, 3\): expected \(n, 2\), a batch of the "
+               r"observations the learner was trained on$")
+    for call in (learner.act, learner.behaviour_probabilities):
+        with pytest.raises(ValueError, match=message):
+            call(np.zeros((4, 3)))
+    with pytest.raises(ValueError, match=r"invalid observations of shape \(2,\)"):
+        learner.act(np.zeros(2))
+
+
+def test_an_env_id_in_gymnasiums_module_form_imports_the_module():
+    history = agents.make("policyboost", n_trajectories=3).learn(
+        "pb_envs:CorridorWorld-PB-v0", 1, seed=0
+    )
+    assert len(history) == 1
+    with pytest.raises(ValueError, match=r"import pb_envs first, or pass 'pb_envs:Pong-v5'"):
+        agents.make("policyboost").learn("Pong-v5", 1, seed=0)
+
+
 def test_loading_a_malformed_file_is_a_clear_error(tmp_path):
     path = tmp_path / "bad.json"
     path.write_text("{not json")
     with pytest.raises(ValueError, match=r"invalid learner file .*not JSON"):
         agents.load(path)
     path.write_text('{"learner": "policyboost"}')
-    with pytest.raises(ValueError, match="expected 'learner' and 'params' keys"):
+    with pytest.raises(
+        ValueError, match="expected the keys learner, params, observation_shape, state"
+    ):
         agents.load(path)

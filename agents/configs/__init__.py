@@ -1,9 +1,18 @@
-"""Named per-domain configurations of the learners, as data (``<learner>.toml``).
+"""Named configurations of the learners, as data (``agents/configs/<learner>.toml``).
 
-Each file holds one table per env id with constructor arguments; a learner's
-constructor defaults stay the paper's generic settings. ``named_params(learner, env_id)``
-returns the table, checked against the learner's constructor, ready for
-``agents.make(learner, **params)``.
+A file's top-level tables are configurations, by name. A configuration's plain keys
+are constructor arguments on every env; a sub-table named by an env id adds or
+overrides arguments on that env (NPPG's tuned settings differ per domain). For example::
+
+    [authors]
+    objective = "ranking"
+
+    [authors."CorridorWorld-PB-v0"]
+    n_trajectories = 30
+
+``named_params(learner, config, env_id)`` returns the arguments, checked against the
+learner's constructor, ready for ``agents.make(learner, **params)``, which also takes
+``config=`` and ``env_id=`` itself.
 """
 
 from __future__ import annotations
@@ -15,12 +24,40 @@ from typing import Any
 
 
 def available(learner: str) -> tuple[str, ...]:
-    """The env ids with a named configuration of ``learner`` (none: an empty tuple)."""
+    """The names of ``learner``'s configurations (none: an empty tuple)."""
     return tuple(_read(learner)) if _has_file(learner) else ()
 
 
-def named_params(learner: str, env_id: str) -> dict[str, Any]:
-    """The named configuration of ``learner`` on ``env_id``."""
+def configured_envs(learner: str, config: str) -> tuple[str, ...]:
+    """The env ids with their own table in a configuration (none: an empty tuple)."""
+    return tuple(k for k, v in _configuration(learner, config).items() if isinstance(v, dict))
+
+
+def named_params(learner: str, config: str, env_id: str | None = None) -> dict[str, Any]:
+    """The constructor arguments of ``learner``'s configuration ``config`` on ``env_id``."""
+    table = _configuration(learner, config)
+    params = {key: value for key, value in table.items() if not isinstance(value, dict)}
+    per_env = configured_envs(learner, config)
+    if per_env:
+        if env_id not in per_env:
+            raise ValueError(
+                f"invalid env_id {env_id!r} for configuration {config!r} of {learner!r}: "
+                f"it is set per env, expected one of {', '.join(per_env)}"
+            )
+        params.update(table[env_id])
+    from agents import LEARNERS
+
+    accepted = set(inspect.signature(LEARNERS[learner]).parameters)
+    unknown = sorted(set(params) - accepted)
+    if unknown:
+        raise ValueError(
+            f"invalid configuration {learner}.toml [{config}]: unknown parameters "
+            f"{', '.join(unknown)}, expected some of {', '.join(sorted(accepted))}"
+        )
+    return params
+
+
+def _configuration(learner: str, config: str) -> dict[str, Any]:
     from agents import LEARNERS
 
     if learner not in LEARNERS:
@@ -30,20 +67,12 @@ def named_params(learner: str, env_id: str) -> dict[str, Any]:
     if not _has_file(learner):
         raise ValueError(f"learner {learner!r} has no named configurations: use its defaults")
     tables = _read(learner)
-    if env_id not in tables:
+    if config not in tables:
         raise ValueError(
-            f"no named configuration of {learner!r} for {env_id!r}: expected one of "
+            f"unknown configuration {config!r} of {learner!r}: expected one of "
             f"{', '.join(tables)}"
         )
-    params = dict(tables[env_id])
-    accepted = set(inspect.signature(LEARNERS[learner]).parameters)
-    unknown = sorted(set(params) - accepted)
-    if unknown:
-        raise ValueError(
-            f"invalid configuration {learner}.toml [{env_id}]: unknown parameters "
-            f"{', '.join(unknown)}, expected some of {', '.join(sorted(accepted))}"
-        )
-    return params
+    return tables[config]
 
 
 def _has_file(learner: str) -> bool:
@@ -53,6 +82,13 @@ def _has_file(learner: str) -> bool:
 def _read(learner: str) -> dict[str, Any]:
     text = resources.files(__package__).joinpath(f"{learner}.toml").read_text()
     try:
-        return tomllib.loads(text)
+        tables = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise ValueError(f"invalid configuration file {learner}.toml: {error}") from None
+    malformed = [name for name, table in tables.items() if not isinstance(table, dict)]
+    if malformed:
+        raise ValueError(
+            f"invalid configuration file {learner}.toml: {', '.join(malformed)} are not "
+            "tables (every top-level entry is a named configuration)"
+        )
+    return tables
