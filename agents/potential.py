@@ -15,7 +15,10 @@ others: every fitted tree's LightGBM model text is appended to one
 code, bit-identical to LightGBM's own ``predict`` of the merged model (which
 :meth:`TreePotential.model_string` writes, for saving). ``increment(states, since=k)``
 sums only the trees after the first k, which lets a caller holding Ψ from k trees ago
-bring it up to date cheaply.
+bring it up to date cheaply. Ψ is evaluated once per distinct state of a batch when the
+batch is large enough to pay for finding them (:data:`DEDUPLICATE_FROM`): the m
+trajectories of the authors' protocol (one start state, a deterministic domain, the
+greedy sampler) run through the same states, and pooled trajectories repeat states.
 
 A fit that finds no split (fewer than two leaves' worth of examples, or labels that no
 split separates) is stored by LightGBM as a one-leaf tree whose value is the mean label,
@@ -54,6 +57,18 @@ import numpy as np
 from agents.forest import Forest
 
 LIGHTGBM_MAX_LEAVES = 131072
+DEDUPLICATE_FROM = 4096
+"""Tree-walks (trees × states × actions) from which Ψ is evaluated once per distinct
+state: finding the distinct rows costs about 9 µs for 50 states, the walks about 70 ns
+each (module docstring)."""
+
+
+def unique_rows(states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The distinct rows of a C-ordered float64 ``(n, d)`` array (bytewise), and for every
+    row the index of its distinct row."""
+    rows = states.view(np.dtype((np.void, states.dtype.itemsize * states.shape[1]))).ravel()
+    _, first, inverse = np.unique(rows, return_index=True, return_inverse=True)
+    return states[first], inverse
 
 
 def fit_one_tree(
@@ -184,10 +199,14 @@ class TreePotential(_TreeSettings):
 
         What Ψ gained since it had ``since`` trees, for all states and actions at once.
         """
-        states = np.asarray(states, dtype=np.float64)
-        states = states.reshape(len(states), -1)
-        if self.n_trees == 0:
+        states = np.ascontiguousarray(states, dtype=np.float64).reshape(len(states), -1)
+        trees = min(self.n_trees, self.n_trees if until is None else until) - since
+        if trees <= 0:
             return np.zeros((len(states), self.n_actions))
+        if trees * len(states) * self.n_actions >= DEDUPLICATE_FROM:
+            unique, inverse = unique_rows(states)
+            if len(unique) < len(states):
+                return self._forest.predict_actions(unique, self.n_actions, since, until)[inverse]
         return self._forest.predict_actions(states, self.n_actions, since, until)
 
 

@@ -10,7 +10,7 @@ import agents
 import pb_envs  # noqa: F401  (registers the env ids)
 from agents.policyboost import PolicyBoost, centralised_labels, ranking_labels
 from agents.pools import BestPool, ReservoirPool
-from agents.potential import TreePotential, VectorTreePotential
+from agents.potential import DEDUPLICATE_FROM, TreePotential, VectorTreePotential
 from pb_core.trajectory import Trajectory
 
 
@@ -147,6 +147,21 @@ def test_merged_potential_is_bit_identical_to_lightgbm_and_round_trips():
     restored = TreePotential(4, initial_value=0.0)
     restored.load_model_string(potential.model_string())
     assert restored.n_trees == 5 and np.array_equal(restored.values(query), potential.values(query))
+
+
+def test_repeated_states_are_evaluated_once_with_the_same_values():
+    rng = np.random.default_rng(6)
+    states = rng.uniform(-1, 1, size=(3000, 2))
+    actions = rng.integers(0, 3, size=3000)
+    potential = TreePotential(3, min_leaf_fraction=0.01)
+    for k in range(40):
+        potential.fit_tree(states, actions, np.sin(states[:, 0] * (k + 1)) * actions, 0.5, k)
+    batch = np.repeat(rng.uniform(-1, 1, size=(5, 2)), 10, axis=0)  # 50 rows, 5 distinct
+    assert DEDUPLICATE_FROM <= 40 * 50 * 3
+    walked = potential._forest.predict_actions(batch, 3)
+    assert np.array_equal(potential.increment(batch, since=0), walked)
+    assert np.array_equal(potential.increment(batch, since=10, until=30),
+                          potential._forest.predict_actions(batch, 3, 10, 30))
 
 
 def test_a_fit_without_a_split_adds_step_size_times_the_mean_label():
@@ -317,3 +332,24 @@ def test_loading_a_malformed_file_is_a_clear_error(tmp_path):
         ValueError, match="expected the keys learner, params, observation_shape, state"
     ):
         agents.load(path)
+
+
+def test_the_named_configurations_are_what_the_paper_and_the_authors_ran():
+    from agents.configs import available, named_params
+
+    assert {"paper", "authors"} <= set(available("policyboost"))
+    # Algorithm 1 as written: Eq. 6 with its importance-weighted R̄_S, Gibbs draws, raw labels.
+    assert named_params("policyboost", "paper") == {
+        "objective": "centralised", "baseline": "importance", "label_scaling": "none",
+        "sampling": "gibbs", "epsilon": 0.0, "step_size": 1.0,
+    }
+    # The authors' code: ranking objective, greedy sampler, no exploration, max-abs labels.
+    authors = agents.make("policyboost", config="authors")
+    assert (authors.objective, authors.sampling, authors.epsilon, authors.label_scaling) == (
+        "ranking", "greedy", 0.0, "max_abs"
+    )
+    # One configuration for every domain (the paper's claim): no per-env tables.
+    for config in available("policyboost"):
+        assert agents.make("policyboost", config=config).get_params() == agents.make(
+            "policyboost", config=config, env_id="Acrobot-PB-v0"
+        ).get_params()

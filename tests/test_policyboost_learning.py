@@ -7,8 +7,10 @@ optimum (about 23, 86 and 54 steps), so they test learning, not tuning.
 
 import itertools
 
+import gymnasium as gym
 import pytest
 
+import agents
 import pb_envs  # noqa: F401  (registers the env ids)
 from agents import PolicyBoost
 
@@ -30,3 +32,22 @@ def test_default_policyboost_learns(env_id, iterations, floor):
     assert history[0].mean_steps > 1.5 * final.mean_steps
     assert [r.iteration for r in history] == list(range(1, iterations + 1))
     assert all(b.env_steps > a.env_steps for a, b in itertools.pairwise(history))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("env_id", "m", "iterations", "floor"),
+    [
+        ("CorridorWorld-PB-v0", 30, 10, 100.0),
+        ("MountainCar-PB-v0", 50, 15, 300.0),
+        ("Acrobot-PB-v0", 50, 20, 300.0),
+    ],
+)
+def test_the_authors_configuration_learns_fast_from_one_fixed_start(env_id, m, iterations, floor):
+    """The authors' protocol (one start state per run) and configuration: their code
+    reached about 164, 102 and 24 steps by iterations 12-13, 19 and 9-13."""
+    env = gym.make_vec(env_id, num_envs=m, fixed_start=True, autoreset_mode="Disabled")
+    learner = agents.make("policyboost", config="authors", n_trajectories=m)
+    history = learner.learn(env, iterations=iterations, seed=0)
+    assert history[-1].mean_steps <= floor, [round(r.mean_steps) for r in history]
+    assert history[0].mean_steps > 1.5 * history[-1].mean_steps

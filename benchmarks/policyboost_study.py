@@ -1,0 +1,129 @@
+"""PolicyBoost's ablation study: which choices make it strong, under the paper's protocol.
+
+Every variant is a set of PolicyBoost constructor arguments over the paper's defaults
+(η = 1, depth 100, pools 10/10, m = 50). Each runs ``--iterations`` iterations on
+Corridor World, Mountain Car and Acrobot under the paper's protocol (a fresh start state
+every episode), for ``--seeds`` seeds. At iterations 20, 50 and the last it records
+two figures, each the median over seeds and printed as a ratio to the computed optimum
+of ``pb_envs.reference``:
+
+- ``sampled``: the mean steps of the m trajectories sampled at that iteration (the
+  paper's training curve);
+- ``greedy``: the greedy policy (``act(deterministic=True)``) run from the optimum's own
+  200 start states (``make_vec(id, num_envs=200)`` reset with seed 0, as
+  ``benchmarks/optimal_steps.py`` draws them), the protocol's headline evaluation.
+
+The evaluation runs in the training callback; acting never touches a training stream,
+so it does not change the runs. Runs go to ``--workers`` processes (LightGBM runs one
+thread in each). ``--out FILE`` keeps every run's numbers as JSON.
+
+    python benchmarks/policyboost_study.py [--seeds 5] [--iterations 100] [--workers 2]
+        [--variants authors gibbs-ranking ...] [--envs ...] [--out study.json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from concurrent.futures import ProcessPoolExecutor
+
+import gymnasium as gym
+import numpy as np
+
+import agents
+import pb_envs
+from agents.episodes import run_episodes
+from pb_envs.reference import optimal_steps
+
+AUTHORS = {"objective": "ranking", "sampling": "greedy", "epsilon": 0.0}
+VARIANTS: dict[str, dict] = {
+    "authors": AUTHORS,
+    "authors ε=0.05": {**AUTHORS, "epsilon": 0.05},
+    "authors ε=0.1": {**AUTHORS, "epsilon": 0.1},
+    "authors leaf 0.002": {**AUTHORS, "min_leaf_fraction": 0.002},
+    "authors ε=0.05 leaf 0.002": {**AUTHORS, "epsilon": 0.05, "min_leaf_fraction": 0.002},
+    "gibbs ranking": {"objective": "ranking", "sampling": "gibbs"},
+    "gibbs mean": {"objective": "centralised", "baseline": "mean", "sampling": "gibbs"},
+    "greedy mean": {"objective": "centralised", "baseline": "mean", "sampling": "greedy"},
+    "gibbs importance": {"objective": "centralised", "baseline": "importance"},
+    "paper": {"objective": "centralised", "baseline": "importance", "label_scaling": "none"},
+    "gibbs mean unscaled": {"objective": "centralised", "label_scaling": "none"},
+}
+POINTS = (20, 50)
+
+
+def greedy_steps(learner: agents.Learner, env_id: str) -> float:
+    """Mean steps of the greedy policy from the optimum's 200 start states."""
+    env = gym.make_vec(env_id, num_envs=200)
+    episodes = run_episodes(
+        env, lambda obs, rows: (learner.act(obs, deterministic=True), None, None), 200, seed=0
+    )
+    return float(np.mean([t.headline for t in episodes]))
+
+
+def curve_points(iterations: int) -> list[int]:
+    return sorted({k for k in POINTS if k < iterations} | {iterations})
+
+
+def run(variant: str, env_id: str, seed: int, iterations: int) -> dict:
+    points = curve_points(iterations)
+    greedy: dict[int, float] = {}
+
+    def evaluate(record, learner):
+        if record.iteration in points:
+            greedy[record.iteration] = greedy_steps(learner, env_id)
+
+    learner = agents.make("policyboost", **VARIANTS[variant])
+    clock = time.perf_counter()
+    history = learner.learn(env_id, iterations, seed, callback=evaluate)
+    return {
+        "variant": variant, "env": env_id, "seed": seed,
+        "sampled": {k: history[k - 1].mean_steps for k in points},
+        "greedy": {k: greedy[k] for k in points},
+        "seconds": time.perf_counter() - clock,
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument("--iterations", type=int, default=100)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=list(VARIANTS))
+    parser.add_argument("--envs", nargs="+", default=list(pb_envs.CLASSIC_ENV_IDS))
+    parser.add_argument("--out")
+    args = parser.parse_args()
+
+    jobs = [(v, e, s) for v in args.variants for e in args.envs for s in range(args.seeds)]
+    clock = time.perf_counter()
+    with ProcessPoolExecutor(args.workers) as pool:
+        futures = [pool.submit(run, v, e, s, args.iterations) for v, e, s in jobs]
+        results = [f.result() for f in futures]
+    wall = time.perf_counter() - clock
+    if args.out:
+        with open(args.out, "w") as stream:
+            json.dump(results, stream)
+
+    points = curve_points(args.iterations)
+    print(f"PolicyBoost ablation, paper protocol, m = 50, median over {args.seeds} seeds; "
+          "each cell sampled / greedy as a ratio to the optimum")
+    header = "".join(f"{f'it {k}':>14}" for k in points)
+    for env_id in args.envs:
+        optimum = optimal_steps(env_id)["mean"]
+        print(f"\n{env_id} (optimum {optimum:.1f} steps)")
+        print(f"{'variant':<28}{header}{'s/run':>8}")
+        for variant in args.variants:
+            runs = [r for r in results if r["variant"] == variant and r["env"] == env_id]
+            cells = ""
+            for k in points:
+                sampled = np.median([r["sampled"][k] for r in runs]) / optimum
+                greedy = np.median([r["greedy"][k] for r in runs]) / optimum
+                cells += f"{sampled:>7.2f}/{greedy:<6.2f}"
+            seconds = np.median([r["seconds"] for r in runs])
+            print(f"{variant:<28}{cells}{seconds:>8.1f}", flush=True)
+    print(f"\nwall time {wall / 60:.1f} min on {args.workers} workers")
+
+
+if __name__ == "__main__":
+    main()
