@@ -41,10 +41,14 @@ weights are computed in log space, w_i = softmax_i(-log p^π(τ_i)). On long
 trajectories the weights collapse onto the single least likely trajectory, so the
 plain mean R̄_S = (1/M) Σ_i R(τ_i) is offered as ``baseline="mean"``.
 
-Label scale. The authors' code divided every label by the largest |label|
-(``label_scaling="max_abs"``, the default here). The paper's η = 1 presumes it:
-unscaled, the labels are of order ΔR/M ≈ 1e-3 and η = 1 would barely move Ψ.
-``label_scaling="none"`` keeps the labels as derived.
+Label scale, for either objective. The authors' code divided every label by the
+largest |label| of the iteration (``label_scaling="max_abs"``). The paper's η = 1
+presumes a rescaling: unscaled, the labels are of order ΔR/M ≈ 1e-3 and η = 1 would
+barely move Ψ. ``label_scaling="running_max"`` divides by the largest |label| of the
+run so far instead: the first informative iteration sets the unit, and later labels
+keep their size relative to it, so the steps shrink as the trajectories come to agree
+(the per-iteration maximum blows their last differences, noise included, back up to
+full size). ``label_scaling="none"`` keeps the labels as derived.
 
 ## The ranking objective (``objective="ranking"``)
 
@@ -55,7 +59,7 @@ sampled) and reward r_t:
 
     y_it = [(Jz_i R_i - Σ_j J_ij R_j)/p_t + (Jz_i L_i - Σ_j J_ij L_j)·r_t] · p_t(1 - p_t),
 
-all labels divided by their max |label| (this objective always rescales).
+then scaled as ``label_scaling`` says (the authors' code: by the max |label|).
 
 ## Demonstrations (section 3.5)
 
@@ -82,7 +86,7 @@ from pb_core.trajectory import Trajectory
 
 OBJECTIVES = ("centralised", "ranking")
 BASELINES = ("importance", "mean")
-LABEL_SCALINGS = ("max_abs", "none")
+LABEL_SCALINGS = ("max_abs", "running_max", "none")
 
 
 def centralised_labels(
@@ -167,7 +171,8 @@ class PolicyBoost(GibbsTreeLearner):
       ``benchmarks/policyboost_speed.py``) its sampled trajectories still take 1,933
       steps at iteration 50 and 1,654 at iteration 100, against 134 and 115 with the
       plain mean;
-    - ``label_scaling``: ``"max_abs"`` (default, the authors' code) or ``"none"``;
+    - ``label_scaling``: ``"max_abs"`` (the authors' code: by the iteration's largest
+      label), ``"running_max"`` (by the run's largest label so far) or ``"none"``;
     - ``min_leaf_fraction``: the smallest leaf of a tree, as a fraction of the training
       examples (see :mod:`agents.potential`; the paper does not state one);
     - ``num_threads``: LightGBM threads (1 is fastest for these data sizes on 2 cores);
@@ -231,6 +236,7 @@ class PolicyBoost(GibbsTreeLearner):
         self._best = BestPool(self.pool_best, score=lambda s: s.trajectory.trajectory_reward)
         self._uniform = ReservoirPool(self.pool_uniform, pool_rng)
         self._best.update(_Sample(d, None, 0) for d in self.demonstrations)
+        self._label_unit = 0.0  # the largest |label| so far (label_scaling="running_max")
         # Line 2: Ψ0(s, a) = 1.
         super()._start(env, rngs)
 
@@ -284,7 +290,6 @@ class PolicyBoost(GibbsTreeLearner):
             labels = centralised_labels(
                 rewards, action_probs, self.epsilon, n_actions, self.baseline
             )
-            scale = self.label_scaling == "max_abs"
         else:
             log_p = np.array(
                 [np.log(self.family.behaviour_of(p, n_actions)).sum() for p in action_probs]
@@ -294,9 +299,11 @@ class PolicyBoost(GibbsTreeLearner):
                 [s.trajectory.behaviour_probs for s in training],
                 [s.trajectory.rewards for s in training],
             )
-            scale = True
         flat = np.concatenate(labels)
-        largest = np.abs(flat).max()
-        if scale and largest > 0:
-            flat = flat / largest
+        largest = float(np.abs(flat).max())
+        if self.label_scaling == "running_max":
+            self._label_unit = max(self._label_unit, largest)
+            return flat / self._label_unit if self._label_unit > 0 else flat
+        if self.label_scaling == "max_abs" and largest > 0:
+            return flat / largest
         return flat

@@ -62,26 +62,46 @@ def test_ranking_labels_by_hand():
             assert labels[i][t] == pytest.approx(expected, rel=1e-12, abs=1e-15)
 
 
+def _pooled(reward_sum, actions, reached):
+    """A training-set sample of a trajectory ending with ``reward_sum`` (horizon 10)."""
+    from agents.policyboost import _Sample
+
+    n = len(actions)
+    rewards = np.full(n, -1.0)
+    rewards[-1] = reward_sum
+    traj = Trajectory(
+        states=np.zeros((n, 1)), actions=np.array(actions), behaviour_probs=np.full(n, 0.5),
+        rewards=rewards, terminated=reached, truncated=not reached, goal_reached=reached,
+        horizon=10,
+    )
+    return _Sample(traj, None, 0)
+
+
 def test_learner_scales_labels_by_their_largest_magnitude():
     learner = PolicyBoost()
     learner.potential = learner._new_potential(2)
-    from agents.policyboost import _Sample
-
-    def sample(reward_sum, actions, reached):
-        n = len(actions)
-        rewards = np.full(n, -1.0)
-        rewards[-1] = reward_sum
-        traj = Trajectory(
-            states=np.zeros((n, 1)), actions=np.array(actions), behaviour_probs=np.full(n, 0.5),
-            rewards=rewards, terminated=reached, truncated=not reached, goal_reached=reached,
-            horizon=10,
-        )
-        return _Sample(traj, None, 0)
-
+    sample = _pooled
     labels = learner._labels([sample(0.0, [0, 1], True), sample(-1.0, [1, 1, 0], False)], 2)
     assert np.abs(labels).max() == pytest.approx(1.0)
     # Ψ0 is uniform, so every label is the trajectory's (R - R̄) up to the common scale.
     assert labels[0] == labels[1] > 0 > labels[2] == labels[3] == labels[4]
+
+
+def test_running_max_scaling_keeps_later_labels_relative_to_the_largest_so_far():
+    learner = PolicyBoost(label_scaling="running_max")
+    learner.potential = learner._new_potential(2)
+    learner._label_unit = 0.0
+    wide = learner._labels([_pooled(0.0, [0, 1], True), _pooled(-1.0, [1, 1, 0], False)], 2)
+    assert np.abs(wide).max() == pytest.approx(1.0)
+    # Two trajectories that agree more: R(τ) differ by 0.09 against 0.2 before, so the
+    # labels are 0.45 of the run's unit (max_abs would blow them back up to 1).
+    close = learner._labels([_pooled(0.0, [0, 1], True), _pooled(-0.1, [1, 1], True)], 2)
+    unscaled = PolicyBoost(label_scaling="none")
+    unscaled.potential = unscaled._new_potential(2)
+    raw_wide = unscaled._labels([_pooled(0.0, [0, 1], True), _pooled(-1.0, [1, 1, 0], False)], 2)
+    raw_close = unscaled._labels([_pooled(0.0, [0, 1], True), _pooled(-0.1, [1, 1], True)], 2)
+    assert np.allclose(close, raw_close / np.abs(raw_wide).max(), rtol=1e-12)
+    assert np.abs(close).max() == pytest.approx(0.45)
 
 
 def test_best_pool_keeps_the_top_and_incumbents_win_ties():
