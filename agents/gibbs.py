@@ -25,7 +25,7 @@ class GibbsTreeLearner(BatchLearner):
     """A batch learner whose policy is Gibbs over a LightGBM tree potential.
 
     Subclasses set ``initial_potential`` (Ψ0) and have the attributes ``epsilon``,
-    ``tree_depth``, ``min_leaf_fraction`` and ``num_threads``, and ``family``, a
+    ``tree_depth``, ``min_leaf_fraction``, ``prune_fraction`` and ``num_threads``, and ``family``, a
     :class:`~agents.policies.GibbsFamily` of their ε; they implement ``_update`` and may
     extend ``_start``.
     """
@@ -34,6 +34,7 @@ class GibbsTreeLearner(BatchLearner):
     epsilon: float
     tree_depth: int
     min_leaf_fraction: float
+    prune_fraction: float
     num_threads: int
     family: GibbsFamily
     potential: TreePotential | None = None
@@ -45,6 +46,7 @@ class GibbsTreeLearner(BatchLearner):
             max_depth=self.tree_depth,
             min_leaf_fraction=self.min_leaf_fraction,
             num_threads=self.num_threads,
+            prune_fraction=self.prune_fraction,
         )
 
     def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:

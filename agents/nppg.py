@@ -89,8 +89,8 @@ class NPPG(GibbsTreeLearner):
     - ``stationary_rate`` in (0, 1] (0.7): the share of the horizon whose last steps
       give examples;
     - ``n_trajectories`` m (50), sampled per iteration;
-    - ``tree_depth`` (100), ``min_leaf_fraction`` (0.005), ``num_threads`` (1): the
-      trees, with PolicyBoost's defaults (:mod:`agents.potential`).
+    - ``tree_depth`` (100), ``min_leaf_fraction`` (0.005), ``prune_fraction`` (0),
+      ``num_threads`` (1): the trees, with PolicyBoost's defaults (:mod:`agents.potential`).
     """
 
     name: ClassVar[str] = "nppg"
@@ -106,6 +106,7 @@ class NPPG(GibbsTreeLearner):
         n_trajectories: int = 50,
         tree_depth: int = 100,
         min_leaf_fraction: float = 0.005,
+        prune_fraction: float = 0.0,
         num_threads: int = 1,
     ):
         self.step_size = check_number("step_size", step_size, 0.0, open_low=True)
@@ -118,6 +119,7 @@ class NPPG(GibbsTreeLearner):
         self.min_leaf_fraction = check_number(
             "min_leaf_fraction", min_leaf_fraction, 0.0, 1.0, open_low=True
         )
+        self.prune_fraction = check_number("prune_fraction", prune_fraction, 0.0, 0.9)
         self.num_threads = check_positive_int("num_threads", num_threads)
         self.sampling = check_choice("sampling", sampling, SAMPLINGS)
         self.family = GibbsFamily(self.epsilon, self.sampling)

@@ -175,6 +175,9 @@ class PolicyBoost(GibbsTreeLearner):
       label), ``"running_max"`` (by the run's largest label so far) or ``"none"``;
     - ``min_leaf_fraction``: the smallest leaf of a tree, as a fraction of the training
       examples (see :mod:`agents.potential`; the paper does not state one);
+    - ``prune_fraction`` in [0, 0.9]: the share of each tree's examples held out for
+      reduced-error pruning (:mod:`agents.pruning`; 0: no pruning; the authors' WEKA
+      REPTrees held out a third);
     - ``num_threads``: LightGBM threads (1 is fastest for these data sizes on 2 cores);
     - ``demonstrations``: trajectories put into Pool_best at line 1 (section 3.5).
 
@@ -200,6 +203,7 @@ class PolicyBoost(GibbsTreeLearner):
         baseline: str = "mean",
         label_scaling: str = "max_abs",
         min_leaf_fraction: float = 0.005,
+        prune_fraction: float = 0.0,
         num_threads: int = 1,
         demonstrations: list[Trajectory] | None = None,
     ):
@@ -215,6 +219,7 @@ class PolicyBoost(GibbsTreeLearner):
         self.min_leaf_fraction = check_number(
             "min_leaf_fraction", min_leaf_fraction, 0.0, 1.0, open_low=True
         )
+        self.prune_fraction = check_number("prune_fraction", prune_fraction, 0.0, 0.9)
         self.num_threads = check_positive_int("num_threads", num_threads)
         self.demonstrations = list(demonstrations or [])
         if not all(isinstance(d, Trajectory) for d in self.demonstrations):

@@ -55,6 +55,7 @@ import lightgbm as lgb
 import numpy as np
 
 from agents.forest import Forest
+from agents.pruning import prune_model_text
 
 LIGHTGBM_MAX_LEAVES = 131072
 DEDUPLICATE_FROM = 4096
@@ -72,10 +73,25 @@ def unique_rows(states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def fit_one_tree(
-    inputs: np.ndarray, labels: np.ndarray, params: dict, categorical: list[int]
+    inputs: np.ndarray,
+    labels: np.ndarray,
+    params: dict,
+    categorical: list[int],
+    prune_fraction: float = 0.0,
 ) -> tuple[lgb.Booster, str]:
     """One boosting round on ``(inputs, labels)``: the booster and its model text, whose
-    one tree is η_t·h_t (a no-split tree's value scaled by η_t: module docstring)."""
+    one tree is η_t·h_t (a no-split tree's value scaled by η_t: module docstring).
+
+    With ``prune_fraction`` > 0, that share of the examples (drawn with the fit's seed) is
+    held out, the tree is grown on the rest and reduced-error pruned on it
+    (:mod:`agents.pruning`), as the authors' WEKA REPTrees were (a third held out).
+    """
+    if prune_fraction > 0:
+        held_out = np.random.default_rng(params["seed"]).random(len(labels)) < prune_fraction
+        if held_out.any() and not held_out.all():
+            _, text = fit_one_tree(inputs[~held_out], labels[~held_out], params, categorical)
+            text = prune_model_text(text, inputs[held_out], labels[held_out])
+            return lgb.Booster(model_str=text), text
     dataset = lgb.Dataset(
         inputs, labels, categorical_feature=categorical, params={"verbosity": -1}
     )
@@ -100,8 +116,14 @@ class _TreeSettings:
     """What both potentials keep: Ψ0 and the settings of every tree they fit."""
 
     def __init__(
-        self, initial_value: float, max_depth: int, min_leaf_fraction: float, num_threads: int
+        self,
+        initial_value: float,
+        max_depth: int,
+        min_leaf_fraction: float,
+        num_threads: int,
+        prune_fraction: float = 0.0,
     ):
+        self.prune_fraction = float(prune_fraction)
         self.initial_value = float(initial_value)
         self.max_depth = int(max_depth)
         self.min_leaf_fraction = float(min_leaf_fraction)
@@ -139,8 +161,11 @@ class TreePotential(_TreeSettings):
         max_depth: int = 100,
         min_leaf_fraction: float = 0.005,
         num_threads: int = 1,
+        prune_fraction: float = 0.0,
     ):
-        super().__init__(initial_value, max_depth, min_leaf_fraction, num_threads)
+        super().__init__(
+            initial_value, max_depth, min_leaf_fraction, num_threads, prune_fraction
+        )
         self.n_actions = int(n_actions)
         self._forest = Forest()
 
@@ -174,7 +199,8 @@ class TreePotential(_TreeSettings):
         if not labels.any():
             return None
         booster, text = fit_one_tree(
-            inputs, labels, self.tree_params(labels, step_size, seed), [inputs.shape[1] - 1]
+            inputs, labels, self.tree_params(labels, step_size, seed), [inputs.shape[1] - 1],
+            self.prune_fraction,
         )
         self._forest.append(text)
         return booster
@@ -220,8 +246,11 @@ class VectorTreePotential(_TreeSettings):
         max_depth: int = 100,
         min_leaf_fraction: float = 0.005,
         num_threads: int = 1,
+        prune_fraction: float = 0.0,
     ):
-        super().__init__(initial_value, max_depth, min_leaf_fraction, num_threads)
+        super().__init__(
+            initial_value, max_depth, min_leaf_fraction, num_threads, prune_fraction
+        )
         self.n_outputs = int(n_outputs)
         self._forests = [Forest() for _ in range(self.n_outputs)]
 
@@ -239,7 +268,7 @@ class VectorTreePotential(_TreeSettings):
         labels = np.asarray(labels, dtype=np.float64).reshape(len(states), self.n_outputs)
         params = self.tree_params(labels, step_size, seed)
         for forest, column in zip(self._forests, labels.T, strict=True):
-            forest.append(fit_one_tree(states, column, params, [])[1])
+            forest.append(fit_one_tree(states, column, params, [], self.prune_fraction)[1])
 
     def values(self, states: np.ndarray) -> np.ndarray:
         """Ψ(s) for every state, shape ``(n_states, n_outputs)``."""

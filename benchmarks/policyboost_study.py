@@ -15,7 +15,9 @@ of ``pb_envs.reference``:
 
 The evaluation runs in the training callback; acting never touches a training stream,
 so it does not change the runs. Runs go to ``--workers`` processes (LightGBM runs one
-thread in each). ``--out FILE`` keeps every run's numbers as JSON.
+thread in each). ``--out FILE`` appends every run's numbers to a JSON-lines file as it
+ends, and a rerun with the same file skips the runs it already holds, so a long study
+can be stopped and resumed.
 
     python benchmarks/policyboost_study.py [--seeds 5] [--iterations 100] [--workers 2]
         [--variants authors gibbs-ranking ...] [--envs ...] [--out study.json]
@@ -26,7 +28,7 @@ from __future__ import annotations
 import argparse
 import json
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 
 import gymnasium as gym
 import numpy as np
@@ -37,18 +39,22 @@ from agents.episodes import run_episodes
 from pb_envs.reference import optimal_steps
 
 AUTHORS = {"objective": "ranking", "sampling": "greedy", "epsilon": 0.0}
-VARIANTS: dict[str, dict] = {
+GIBBS_MEAN = {"objective": "centralised", "baseline": "mean", "sampling": "gibbs"}
+VARIANTS: dict[str, dict] = {  # the fast ones first: runs that stay near 2,000 steps are slow
     "authors": AUTHORS,
     "authors ε=0.05": {**AUTHORS, "epsilon": 0.05},
     "authors ε=0.1": {**AUTHORS, "epsilon": 0.1},
+    "authors prune 1/3": {**AUTHORS, "prune_fraction": 1 / 3},
+    "authors ε=0.05 prune 1/3": {**AUTHORS, "epsilon": 0.05, "prune_fraction": 1 / 3},
+    "authors running max": {**AUTHORS, "label_scaling": "running_max"},
     "authors leaf 0.002": {**AUTHORS, "min_leaf_fraction": 0.002},
-    "authors ε=0.05 leaf 0.002": {**AUTHORS, "epsilon": 0.05, "min_leaf_fraction": 0.002},
     "gibbs ranking": {"objective": "ranking", "sampling": "gibbs"},
-    "gibbs mean": {"objective": "centralised", "baseline": "mean", "sampling": "gibbs"},
-    "greedy mean": {"objective": "centralised", "baseline": "mean", "sampling": "greedy"},
+    "gibbs mean": GIBBS_MEAN,
+    "gibbs mean running max": {**GIBBS_MEAN, "label_scaling": "running_max"},
+    "gibbs mean prune 1/3": {**GIBBS_MEAN, "prune_fraction": 1 / 3},
+    "greedy mean": {**GIBBS_MEAN, "sampling": "greedy"},
     "gibbs importance": {"objective": "centralised", "baseline": "importance"},
     "paper": {"objective": "centralised", "baseline": "importance", "label_scaling": "none"},
-    "gibbs mean unscaled": {"objective": "centralised", "label_scaling": "none"},
 }
 POINTS = (20, 50)
 
@@ -85,6 +91,24 @@ def run(variant: str, env_id: str, seed: int, iterations: int) -> dict:
     }
 
 
+def _read_results(path: str, iterations: int) -> list[dict]:
+    """The runs a JSON-lines results file holds for this number of iterations."""
+    try:
+        with open(path) as stream:
+            lines = [json.loads(line) for line in stream if line.strip()]
+    except FileNotFoundError:
+        return []
+    results = []
+    for line in lines:
+        if max(map(int, line["sampled"])) == iterations:
+            results.append({
+                **line,
+                "sampled": {int(k): v for k, v in line["sampled"].items()},
+                "greedy": {int(k): v for k, v in line["greedy"].items()},
+            })
+    return results
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=5)
@@ -96,14 +120,19 @@ def main() -> None:
     args = parser.parse_args()
 
     jobs = [(v, e, s) for v in args.variants for e in args.envs for s in range(args.seeds)]
+    done = _read_results(args.out, args.iterations) if args.out else []
+    held = {(r["variant"], r["env"], r["seed"]) for r in done}
     clock = time.perf_counter()
     with ProcessPoolExecutor(args.workers) as pool:
-        futures = [pool.submit(run, v, e, s, args.iterations) for v, e, s in jobs]
-        results = [f.result() for f in futures]
+        futures = [pool.submit(run, *job, args.iterations) for job in jobs if job not in held]
+        for future in as_completed(futures):
+            result = future.result()
+            done.append(result)
+            if args.out:
+                with open(args.out, "a") as stream:
+                    stream.write(json.dumps(result) + "\n")
     wall = time.perf_counter() - clock
-    if args.out:
-        with open(args.out, "w") as stream:
-            json.dump(results, stream)
+    results = [r for r in done if (r["variant"], r["env"], r["seed"]) in set(jobs)]
 
     points = curve_points(args.iterations)
     print(f"PolicyBoost ablation, paper protocol, m = 50, median over {args.seeds} seeds; "
