@@ -373,3 +373,25 @@ def test_the_named_configurations_are_what_the_paper_and_the_authors_ran():
         assert agents.make("policyboost", config=config).get_params() == agents.make(
             "policyboost", config=config, env_id="Acrobot-PB-v0"
         ).get_params()
+
+
+def test_a_pruned_potential_grows_smaller_trees_that_lightgbm_reads_the_same():
+    rng = np.random.default_rng(8)
+    states = rng.uniform(0, 10, size=(3000, 1))
+    actions = rng.integers(0, 2, size=3000)
+    labels = np.where(states[:, 0] < 5, 1.0, -1.0) * (2 * actions - 1) + rng.normal(size=3000)
+    grown = TreePotential(2, min_leaf_fraction=0.002)
+    pruned = TreePotential(2, min_leaf_fraction=0.002, prune_fraction=1 / 3)
+    leaves = []
+    for potential in (grown, pruned):
+        tree = potential.fit_tree(states, actions, labels, 1.0, seed=3)
+        leaves.append(tree.dump_model()["tree_info"][0]["num_leaves"])
+    # Noise on a two-region signal: pruning on the held-out third cuts most leaves.
+    assert leaves[1] < leaves[0] / 3
+    query = np.linspace(0, 10, 41)[:, None]
+    rows = pruned.features(np.repeat(query, 2, axis=0), np.tile([0, 1], 41))
+    merged = lgb.Booster(model_str=pruned.model_string()).predict(rows, raw_score=True)
+    assert np.array_equal(pruned.values(query), 1.0 + merged.reshape(41, 2))
+    # The signal survives: right of 5 action 0 is preferred, left of it action 1.
+    psi = pruned.values(np.array([[2.0], [8.0]]))
+    assert psi[0, 1] > psi[0, 0] and psi[1, 0] > psi[1, 1]
