@@ -152,8 +152,17 @@ class _Sample:
 class PolicyBoost(GibbsTreeLearner):
     """PolicyBoost, Algorithm 1, on LightGBM regression trees (see the module docstring).
 
-    Hyperparameters, with the paper's defaults (section 4.2: "η = 1, ε = 0, tree
-    depth = 100, and the pool size is 10 for both pools"; m = 50, section 4.1):
+    Hyperparameters. The defaults are the ``default`` configuration of
+    ``agents/configs/policyboost.toml``: the paper's stated settings (section 4.2: "η = 1,
+    ε = 0, tree depth = 100, and the pool size is 10 for both pools"; m = 50, section
+    4.1) and, for what the paper leaves open or its authors' code did otherwise, the
+    best choices of the ablation study (``benchmarks/policyboost_study.py``, paper
+    protocol, 5 seeds, greedy evaluation at iteration 100 as a ratio to the optimum):
+    the authors' ranking objective and greedy sampler (1.28x, 1.24x, 3.59x on Corridor
+    World, Mountain Car, Acrobot, where Eq. 6 with the plain mean on Gibbs draws gives
+    1.24x, 1.84x, 4.39x and drifts back up on Acrobot after iteration 50) with leaves of
+    at least 0.2% of the examples (1.20x, 1.44x, 2.26x). ``config="paper"`` is
+    Algorithm 1 as written, ``config="authors"`` what the authors' code ran.
 
     - ``step_size`` η (> 0), the same for every iteration;
     - ``epsilon`` ε in [0, 1], ε-greedy exploration;
@@ -165,12 +174,8 @@ class PolicyBoost(GibbsTreeLearner):
     - ``n_trajectories`` m (>= 1), trajectories sampled per iteration;
     - ``objective``: ``"centralised"`` (Eq. 6, the paper) or ``"ranking"`` (the authors'
       2013 objective);
-    - ``baseline``: R̄_S of Eq. 6, ``"mean"`` (default) or ``"importance"`` (Eq. 6 as
-      written). The default is the plain mean because the importance-weighted one
-      misses the learning floors: on Mountain Car (paper protocol, median of 5 seeds,
-      ``benchmarks/policyboost_speed.py``) its sampled trajectories still take 1,933
-      steps at iteration 50 and 1,654 at iteration 100, against 134 and 115 with the
-      plain mean;
+    - ``baseline``: R̄_S of Eq. 6 (``objective="centralised"``), ``"mean"`` or
+      ``"importance"`` (Eq. 6 as written, which leans on the least likely trajectories);
     - ``label_scaling``: ``"max_abs"`` (the authors' code: by the iteration's largest
       label), ``"running_max"`` (by the run's largest label so far) or ``"none"``;
     - ``min_leaf_fraction``: the smallest leaf of a tree, as a fraction of the training
@@ -194,15 +199,15 @@ class PolicyBoost(GibbsTreeLearner):
         self,
         step_size: float = 1.0,
         epsilon: float = 0.0,
-        sampling: str = "gibbs",
+        sampling: str = "greedy",
         tree_depth: int = 100,
         pool_best: int = 10,
         pool_uniform: int = 10,
         n_trajectories: int = 50,
-        objective: str = "centralised",
+        objective: str = "ranking",
         baseline: str = "mean",
         label_scaling: str = "max_abs",
-        min_leaf_fraction: float = 0.005,
+        min_leaf_fraction: float = 0.002,
         prune_fraction: float = 0.0,
         num_threads: int = 1,
         demonstrations: list[Trajectory] | None = None,

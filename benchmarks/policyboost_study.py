@@ -48,6 +48,12 @@ VARIANTS: dict[str, dict] = {  # the fast ones first: runs that stay near 2,000 
     "authors ε=0.05 prune 1/3": {**AUTHORS, "epsilon": 0.05, "prune_fraction": 1 / 3},
     "authors running max": {**AUTHORS, "label_scaling": "running_max"},
     "authors leaf 0.002": {**AUTHORS, "min_leaf_fraction": 0.002},
+    "authors leaf 0.001": {**AUTHORS, "min_leaf_fraction": 0.001},
+    "authors prune leaf 0.002": {**AUTHORS, "prune_fraction": 1 / 3, "min_leaf_fraction": 0.002},
+    "authors prune leaf 0.001": {**AUTHORS, "prune_fraction": 1 / 3, "min_leaf_fraction": 0.001},
+    "authors ε=0.05 prune leaf 0.002": {
+        **AUTHORS, "epsilon": 0.05, "prune_fraction": 1 / 3, "min_leaf_fraction": 0.002
+    },
     "gibbs ranking": {"objective": "ranking", "sampling": "gibbs"},
     "gibbs mean": GIBBS_MEAN,
     "gibbs mean running max": {**GIBBS_MEAN, "label_scaling": "running_max"},

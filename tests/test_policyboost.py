@@ -78,7 +78,7 @@ def _pooled(reward_sum, actions, reached):
 
 
 def test_learner_scales_labels_by_their_largest_magnitude():
-    learner = PolicyBoost()
+    learner = PolicyBoost(objective="centralised")
     learner.potential = learner._new_potential(2)
     sample = _pooled
     labels = learner._labels([sample(0.0, [0, 1], True), sample(-1.0, [1, 1, 0], False)], 2)
@@ -88,7 +88,7 @@ def test_learner_scales_labels_by_their_largest_magnitude():
 
 
 def test_running_max_scaling_keeps_later_labels_relative_to_the_largest_so_far():
-    learner = PolicyBoost(label_scaling="running_max")
+    learner = PolicyBoost(objective="centralised", label_scaling="running_max")
     learner.potential = learner._new_potential(2)
     learner._label_unit = 0.0
     wide = learner._labels([_pooled(0.0, [0, 1], True), _pooled(-1.0, [1, 1, 0], False)], 2)
@@ -96,7 +96,7 @@ def test_running_max_scaling_keeps_later_labels_relative_to_the_largest_so_far()
     # Two trajectories that agree more: R(τ) differ by 0.09 against 0.2 before, so the
     # labels are 0.45 of the run's unit (max_abs would blow them back up to 1).
     close = learner._labels([_pooled(0.0, [0, 1], True), _pooled(-0.1, [1, 1], True)], 2)
-    unscaled = PolicyBoost(label_scaling="none")
+    unscaled = PolicyBoost(objective="centralised", label_scaling="none")
     unscaled.potential = unscaled._new_potential(2)
     raw_wide = unscaled._labels([_pooled(0.0, [0, 1], True), _pooled(-1.0, [1, 1, 0], False)], 2)
     raw_close = unscaled._labels([_pooled(0.0, [0, 1], True), _pooled(-0.1, [1, 1], True)], 2)
@@ -361,13 +361,17 @@ def test_the_named_configurations_are_what_the_paper_and_the_authors_ran():
     # Algorithm 1 as written: Eq. 6 with its importance-weighted R̄_S, Gibbs draws, raw labels.
     assert named_params("policyboost", "paper") == {
         "objective": "centralised", "baseline": "importance", "label_scaling": "none",
-        "sampling": "gibbs", "epsilon": 0.0, "step_size": 1.0,
+        "sampling": "gibbs", "epsilon": 0.0, "step_size": 1.0, "min_leaf_fraction": 0.005,
+        "prune_fraction": 0.0,
     }
     # The authors' code: ranking objective, greedy sampler, no exploration, max-abs labels.
     authors = agents.make("policyboost", config="authors")
     assert (authors.objective, authors.sampling, authors.epsilon, authors.label_scaling) == (
         "ranking", "greedy", 0.0, "max_abs"
     )
+    assert (authors.min_leaf_fraction, authors.prune_fraction) == (0.005, 0.0)
+    # The constructor's defaults are the default configuration.
+    assert agents.make("policyboost", config="default").get_params() == PolicyBoost().get_params()
     # One configuration for every domain (the paper's claim): no per-env tables.
     for config in available("policyboost"):
         assert agents.make("policyboost", config=config).get_params() == agents.make(
