@@ -113,14 +113,16 @@ def _with_constant_leaf(text: str, value: float) -> str:
 
 
 class _TreeSettings:
-    """What both potentials keep: Ψ0 and the settings of every tree they fit."""
+    """What both potentials keep: Ψ0 and the settings of every tree they fit, LightGBM's
+    ``max_depth``, the smallest leaf as a fraction of the examples, the threads, and the
+    share of examples held out for pruning (module docstring)."""
 
     def __init__(
         self,
         initial_value: float,
-        max_depth: int,
-        min_leaf_fraction: float,
-        num_threads: int,
+        max_depth: int = 100,
+        min_leaf_fraction: float = 0.005,
+        num_threads: int = 1,
         prune_fraction: float = 0.0,
     ):
         self.prune_fraction = float(prune_fraction)
@@ -154,18 +156,9 @@ class _TreeSettings:
 class TreePotential(_TreeSettings):
     """Ψ over ``n_actions`` discrete actions, grown one tree at a time."""
 
-    def __init__(
-        self,
-        n_actions: int,
-        initial_value: float = 1.0,
-        max_depth: int = 100,
-        min_leaf_fraction: float = 0.005,
-        num_threads: int = 1,
-        prune_fraction: float = 0.0,
-    ):
-        super().__init__(
-            initial_value, max_depth, min_leaf_fraction, num_threads, prune_fraction
-        )
+    def __init__(self, n_actions: int, initial_value: float = 1.0, **tree_settings):
+        """``tree_settings``: those of :class:`_TreeSettings` (depth, leaves, threads, pruning)."""
+        super().__init__(initial_value, **tree_settings)
         self.n_actions = int(n_actions)
         self._forest = Forest()
 
@@ -239,18 +232,9 @@ class TreePotential(_TreeSettings):
 class VectorTreePotential(_TreeSettings):
     """Ψ(s) in R^k for continuous actions: one forest per action dimension (module docstring)."""
 
-    def __init__(
-        self,
-        n_outputs: int,
-        initial_value: float = 0.0,
-        max_depth: int = 100,
-        min_leaf_fraction: float = 0.005,
-        num_threads: int = 1,
-        prune_fraction: float = 0.0,
-    ):
-        super().__init__(
-            initial_value, max_depth, min_leaf_fraction, num_threads, prune_fraction
-        )
+    def __init__(self, n_outputs: int, initial_value: float = 0.0, **tree_settings):
+        """``tree_settings``: those of :class:`_TreeSettings` (depth, leaves, threads, pruning)."""
+        super().__init__(initial_value, **tree_settings)
         self.n_outputs = int(n_outputs)
         self._forests = [Forest() for _ in range(self.n_outputs)]
 
