@@ -55,7 +55,7 @@ import lightgbm as lgb
 import numpy as np
 
 from agents.forest import Forest
-from agents.pruning import prune_model_text
+from agents.pruning import backfit_model_text, prune_model_text
 
 LIGHTGBM_MAX_LEAVES = 131072
 DEDUPLICATE_FROM = 4096
@@ -83,14 +83,16 @@ def fit_one_tree(
     one tree is η_t·h_t (a no-split tree's value scaled by η_t: module docstring).
 
     With ``prune_fraction`` > 0, that share of the examples (drawn with the fit's seed) is
-    held out, the tree is grown on the rest and reduced-error pruned on it
-    (:mod:`agents.pruning`), as the authors' WEKA REPTrees were (a third held out).
+    held out, the tree is grown on the rest, reduced-error pruned on it and its leaves
+    refitted on all the examples (:mod:`agents.pruning`), as the authors' WEKA REPTrees
+    were (a third held out).
     """
     if prune_fraction > 0:
         held_out = np.random.default_rng(params["seed"]).random(len(labels)) < prune_fraction
         if held_out.any() and not held_out.all():
             _, text = fit_one_tree(inputs[~held_out], labels[~held_out], params, categorical)
             text = prune_model_text(text, inputs[held_out], labels[held_out])
+            text = backfit_model_text(text, inputs, labels)
             return lgb.Booster(model_str=text), text
     dataset = lgb.Dataset(
         inputs, labels, categorical_feature=categorical, params={"verbosity": -1}

@@ -283,3 +283,49 @@ def _block(fields: dict[str, list[str]], n_leaves: int, bitsets: list, shrinkage
         lines.append(f"cat_threshold={' '.join(word for words in bitsets for word in words)}")
     lines += ["is_linear=0", f"shrinkage={shrinkage}"]
     return "\n".join(lines)
+
+
+def backfit_model_text(model_text: str, inputs: np.ndarray, labels: np.ndarray) -> str:
+    """``model_text``'s one tree with every leaf's value refitted on ``(inputs, labels)``.
+
+    REPTree's last step (``backfitHoldOutSet``): after pruning on the held-out part, the
+    node predictions are recomputed from all the examples, the held-out ones included.
+    Here each leaf's value becomes the tree's shrinkage times the mean label of the
+    examples that reach it (a leaf that none reach keeps its value), written with
+    ``repr`` so it round-trips; the splits are unchanged. A one-leaf tree is returned as
+    it is (its value is already η_t times the mean label of its fit).
+    """
+    _, n_features, blocks = _split_model_text(model_text)
+    if len(blocks) != 1:
+        raise _invalid(f"{len(blocks)} trees, expected 1 (one boosting round)")
+    tree = _parse_tree(0, blocks[0], n_features)
+    if len(tree.leaf_value) == 1:
+        return model_text
+    inputs = np.ascontiguousarray(inputs, dtype=np.float64)
+    labels = np.asarray(labels, dtype=np.float64)
+    if inputs.ndim != 2 or inputs.shape[1] != n_features or labels.shape != (len(inputs),):
+        raise ValueError(
+            f"invalid backfit data of shapes {inputs.shape} and {labels.shape}: expected "
+            f"(n, {n_features}) and (n,)"
+        )
+    tokens = _tokens(blocks[0], len(tree.leaf_value))
+    shrinkage = float(tokens["shrinkage"][0])
+    leaf_of_row = _leaves_of_rows(
+        inputs, tree.split_feature, tree.threshold, tree.kind, tree.left_child,
+        tree.right_child, tree.cat_threshold, tree.bitset_start, tree.bitset_words,
+    )  # fmt: skip
+    counts = np.bincount(leaf_of_row, minlength=len(tree.leaf_value))
+    sums = np.bincount(leaf_of_row, weights=labels, minlength=len(tree.leaf_value))
+    values = [
+        repr(float(shrinkage * sums[leaf] / counts[leaf]))
+        if counts[leaf]
+        else tokens["leaf_value"][leaf]
+        for leaf in range(len(tree.leaf_value))
+    ]
+    block = "\n".join(
+        f"leaf_value={' '.join(values)}" if line.startswith("leaf_value=") else line
+        for line in blocks[0].splitlines()
+    )
+    start = model_text.index("Tree=0\n") + len("Tree=0\n")
+    end = start + len(blocks[0].rstrip("\n"))
+    return model_text[:start] + block + model_text[end:]

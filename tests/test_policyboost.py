@@ -364,12 +364,14 @@ def test_the_named_configurations_are_what_the_paper_and_the_authors_ran():
         "sampling": "gibbs", "epsilon": 0.0, "step_size": 1.0, "min_leaf_fraction": 0.005,
         "prune_fraction": 0.0,
     }
-    # The authors' code: ranking objective, greedy sampler, no exploration, max-abs labels.
+    # The authors' code: ranking objective, greedy sampler, no exploration, max-abs labels,
+    # trees pruned on a held-out third (WEKA's REPTree).
     authors = agents.make("policyboost", config="authors")
     assert (authors.objective, authors.sampling, authors.epsilon, authors.label_scaling) == (
         "ranking", "greedy", 0.0, "max_abs"
     )
-    assert (authors.min_leaf_fraction, authors.prune_fraction) == (0.005, 0.0)
+    assert authors.min_leaf_fraction == 0.005
+    assert authors.prune_fraction == pytest.approx(1 / 3)
     # The constructor's defaults are the default configuration.
     assert agents.make("policyboost", config="default").get_params() == PolicyBoost().get_params()
     # One configuration for every domain (the paper's claim): no per-env tables.

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from agents.forest import Forest, _parse_tree, _split_model_text
-from agents.pruning import _leaves_of_rows, prune_model_text
+from agents.pruning import _leaves_of_rows, backfit_model_text, prune_model_text
 
 EFFECTS = np.array([0.0, 2.0, -1.0, 3.0])  # an action's effect on the label
 # The effects where x0 <= 0 and where x0 > 0. They do not cancel over the two sides: with
@@ -423,3 +423,22 @@ def test_bad_input_is_a_one_line_value_error():
         with pytest.raises(ValueError, match=message) as raised:
             prune_model_text(model_text, rows, targets)
         assert "\n" not in str(raised.value)
+
+
+def test_backfitting_refits_every_reached_leaf_on_all_the_examples():
+    rng = np.random.default_rng(11)
+    inputs = rng.uniform(0, 1, size=(600, 2))
+    labels = np.where(inputs[:, 0] < 0.5, 1.0, -1.0) + rng.normal(scale=0.3, size=600)
+    params = {
+        "objective": "regression", "learning_rate": 0.4, "boost_from_average": False,
+        "num_leaves": 8, "min_data_in_leaf": 20, "num_threads": 1, "deterministic": True,
+        "seed": 0, "verbosity": -1,
+    }
+    booster = lgb.train(params, lgb.Dataset(inputs[:300], labels[:300]), num_boost_round=1)
+    refitted = backfit_model_text(booster.model_to_string(), inputs, labels)
+    leaves = booster.predict(inputs, pred_leaf=True).ravel()
+    predictions = lgb.Booster(model_str=refitted).predict(inputs)
+    for leaf in np.unique(leaves):
+        # Each leaf now predicts 0.4 × the mean label of all 600 examples reaching it.
+        assert np.allclose(predictions[leaves == leaf], 0.4 * labels[leaves == leaf].mean())
+    assert Forest().append(refitted) == 1
