@@ -5,7 +5,8 @@ on part of the examples and prunes it on a held-out part; LightGBM grows its tre
 never prunes them, so on noisy labels its leaves fit the noise. :func:`prune_model_text`
 takes the model text of one LightGBM tree and a held-out pruning set and returns the model
 text of the reduced-error-pruned tree, loadable by ``lgb.Booster(model_str=...)`` and by
-:meth:`agents.forest.Forest.append`.
+:meth:`agents.forest.Forest.append`; :func:`backfit_model_text` then refits its leaves on
+all the examples, REPTree's last step.
 
 Pruning. Every pruning example is routed down the tree by the node decision of
 :mod:`agents.forest` (LightGBM's ``Tree::Decision``: missing types, default directions, the
