@@ -12,7 +12,7 @@ back in episode order.
 
 Finished rows. A vector env in Gymnasium's DISABLED autoreset mode (what
 :func:`make_vector_env` builds; ``pb_envs``'s native envs then freeze a finished row:
-no simulation, no observation, no random draw) has a finished row restarted by
+no simulation, no new observation, no random draw) has a finished row restarted by
 ``reset(options={"reset_mask": ...})`` when it has another episode to run, and left
 frozen otherwise. A NEXT_STEP env (any other native or user vector env) resets a
 finished row on the next step by itself: that step is not part of any episode.
