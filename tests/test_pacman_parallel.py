@@ -5,6 +5,7 @@ import pytest
 from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test, render_test
 from pettingzoo.utils import parallel_to_aec
 
+from pb_core.scoring import GAME_SCORE
 from pb_envs import pacman_parallel_v0
 from pb_envs.pacman import parallel
 from pb_envs.pacman.env import PacManEnv
@@ -113,3 +114,24 @@ def test_the_versioned_module_re_exports_the_env():
         pacman_parallel_v0.__all__
     )
     assert isinstance(pacman_parallel_v0.parallel_env(), parallel.PacManParallelEnv)
+
+
+def test_a_cleared_level_is_the_goal_and_a_game_over_is_not():
+    par = pacman_parallel_v0.parallel_env()
+    assert par.metadata["episode_scoring"] == GAME_SCORE
+    m = maze()
+    par.reset(seed=0)
+    # One node right of the top-left pill, the only pill left: LEFT clears the level.
+    par.game.pills[0, :-1] = False
+    par.game.pills[0, 0] = True
+    par.game.pills_left[0] = 1
+    par.game.pacman[0] = m.neighbour[m.pill_nodes[0], RIGHT]
+    _, _, terminations, _, infos = par.step({PACMAN: LEFT})
+    assert all(terminations.values()) and all(info["goal_reached"] for info in infos.values())
+    par.reset(seed=0)
+    par.game.lives[0] = 0  # the next collision ends the game
+    rng = np.random.default_rng(0)
+    while par.agents:
+        _, _, terminations, _, infos = par.step({PACMAN: int(rng.integers(5))})
+    assert terminations[PACMAN] and par.game.game_over[0]
+    assert not any(info["goal_reached"] for info in infos.values())

@@ -36,6 +36,10 @@ share one zero-sum team reward).
 ## Episode end
 Everyone is terminated when the level is cleared or the game is over, and truncated
 when the level clock reaches 4,000 ticks or after ``max_cycles`` steps (default 4000).
+Episodes are scored as the Gymnasium env's (``metadata["episode_scoring"]``,
+:data:`pb_core.scoring.GAME_SCORE`): the game score, and every agent's
+``infos[agent]["goal_reached"]`` says whether the level is cleared (a game over is a
+termination, not a goal).
 All randomness comes from the generator seeded by ``reset(seed=...)``.
 
 PettingZoo's module convention, ``pb_envs.pacman_parallel_v0``, re-exports this module.
@@ -51,6 +55,7 @@ from pettingzoo import ParallelEnv
 from pettingzoo.utils import parallel_to_aec
 
 from pb_core.checks import check_positive_int
+from pb_core.scoring import GAME_SCORE
 from pb_envs.pacman.engine import ghosts_may_move
 from pb_envs.pacman.maze import NEUTRAL, maze
 from pb_envs.pacman.observations import features, grid, observation_space
@@ -97,6 +102,7 @@ class PacManParallelEnv(RendersGameZero, ParallelEnv):
         "name": "pacman_parallel_v0",
         "render_modes": ["human", "rgb_array"],
         "render_fps": RENDER_FPS,
+        "episode_scoring": GAME_SCORE,
         "is_parallelizable": True,
     }
 
@@ -140,6 +146,7 @@ class PacManParallelEnv(RendersGameZero, ParallelEnv):
             "lives": int(s.lives[0]),
             "level_tick": int(s.level_tick[0]),
             "pills_left": int(s.pills_left[0]),
+            "goal_reached": bool(s.cleared[0]),
         }
         infos = {PACMAN: {**shared, "action_mask": action_masks(s)[0]}}
         deciding = deciding_next(s)
