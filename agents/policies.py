@@ -154,13 +154,16 @@ class GibbsFamily(DiscreteFamily, DifferentiableFamily):
         n, n_actions = preferences.shape
         exploring = rng.random(n) < self.epsilon if self.epsilon > 0 else None
         random_actions = rng.integers(0, n_actions, size=n) if self.epsilon > 0 else None
-        best = preferences == preferences.max(axis=1, keepdims=True)
+        top = preferences.max(axis=1, keepdims=True)
+        best = preferences == top
         # The k-th maximiser of each row, k uniform among the row's maximisers.
         pick = (rng.random(n) * best.sum(axis=1)).astype(np.int64)
         actions = (np.cumsum(best, axis=1) > pick[:, None]).argmax(axis=1)
         if exploring is not None:
             actions = np.where(exploring, random_actions, actions)
-        return actions, self.policy_probabilities(preferences, actions)
+        # π(a_t|s_t) as softmax computes it, for the taken actions only (the same floats).
+        shifted = np.exp(preferences - top)
+        return actions, shifted[np.arange(n), actions] / shifted.sum(axis=1)
 
     def explore(self, policy: np.ndarray) -> np.ndarray:
         """β from π: (1 - ε)·π + ε/|A|, for whole distributions ``(n, A)``."""
