@@ -166,8 +166,8 @@ class GibbsFamily(DiscreteFamily, DifferentiableFamily):
         return actions, shifted[np.arange(n), actions] / shifted.sum(axis=1)
 
     def explore(self, policy: np.ndarray) -> np.ndarray:
-        """β from π: (1 - ε)·π + ε/|A|, for whole distributions ``(n, A)``."""
-        return (1.0 - self.epsilon) * policy + self.epsilon / policy.shape[1]
+        """β from π for whole distributions ``(n, A)``."""
+        return self.behaviour_of(policy, policy.shape[1])
 
     def policy_probabilities(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
         return softmax(preferences)[np.arange(len(actions)), actions]

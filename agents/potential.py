@@ -78,9 +78,9 @@ def fit_one_tree(
     params: dict,
     categorical: list[int],
     prune_fraction: float = 0.0,
-) -> tuple[lgb.Booster, str]:
-    """One boosting round on ``(inputs, labels)``: the booster and its model text, whose
-    one tree is η_t·h_t (a no-split tree's value scaled by η_t: module docstring).
+) -> str:
+    """One boosting round on ``(inputs, labels)``: the LightGBM model text of its one
+    tree, η_t·h_t (a no-split tree's value scaled by η_t: module docstring).
 
     With ``prune_fraction`` > 0, that share of the examples (drawn with the fit's seed) is
     held out, the tree is grown on the rest, reduced-error pruned on it and its leaves
@@ -90,20 +90,16 @@ def fit_one_tree(
     if prune_fraction > 0:
         held_out = np.random.default_rng(params["seed"]).random(len(labels)) < prune_fraction
         if held_out.any() and not held_out.all():
-            _, text = fit_one_tree(inputs[~held_out], labels[~held_out], params, categorical)
+            text = fit_one_tree(inputs[~held_out], labels[~held_out], params, categorical)
             text = prune_model_text(text, inputs[held_out], labels[held_out])
-            text = backfit_model_text(text, inputs, labels)
-            return lgb.Booster(model_str=text), text
+            return backfit_model_text(text, inputs, labels)
     dataset = lgb.Dataset(
         inputs, labels, categorical_feature=categorical, params={"verbosity": -1}
     )
-    booster = lgb.train(params, dataset, num_boost_round=1)
-    text = booster.model_to_string()
+    text = lgb.train(params, dataset, num_boost_round=1).model_to_string()
     if "\nnum_leaves=1\n" in text:
-        constant = params["learning_rate"] * float(np.mean(labels))
-        text = _with_constant_leaf(text, constant)
-        booster = lgb.Booster(model_str=text)
-    return booster, text
+        text = _with_constant_leaf(text, params["learning_rate"] * float(np.mean(labels)))
+    return text
 
 
 def _with_constant_leaf(text: str, value: float) -> str:
@@ -180,10 +176,11 @@ class TreePotential(_TreeSettings):
         labels: np.ndarray,
         step_size: float,
         seed: int,
-    ) -> lgb.Booster | None:
+    ) -> str | None:
         """Fit h_t to the labels (Algorithm 1 line 6) and add η_t·h_t to Ψ (line 7).
 
-        Returns the one-tree booster of η_t·h_t alone. When every label is zero (no
+        Returns the LightGBM model text of η_t·h_t alone (``lgb.Booster(model_str=...)``
+        reads it). When every label is zero (no
         trajectory's reward differs from the baseline, as before any trajectory has
         reached the goal) the least-squares fit is h_t ≡ 0: it changes neither Ψ nor
         the policy, so no tree is fitted or stored, and None is returned. Skipping it
@@ -193,12 +190,12 @@ class TreePotential(_TreeSettings):
         labels = np.asarray(labels, dtype=np.float64)
         if not labels.any():
             return None
-        booster, text = fit_one_tree(
+        text = fit_one_tree(
             inputs, labels, self.tree_params(labels, step_size, seed), [inputs.shape[1] - 1],
             self.prune_fraction,
         )
         self._forest.append(text)
-        return booster
+        return text
 
     def model_string(self) -> str:
         """All trees as one LightGBM model (empty string before the first tree)."""
@@ -254,7 +251,7 @@ class VectorTreePotential(_TreeSettings):
         labels = np.asarray(labels, dtype=np.float64).reshape(len(states), self.n_outputs)
         params = self.tree_params(labels, step_size, seed)
         for forest, column in zip(self._forests, labels.T, strict=True):
-            forest.append(fit_one_tree(states, column, params, [], self.prune_fraction)[1])
+            forest.append(fit_one_tree(states, column, params, [], self.prune_fraction))
 
     def values(self, states: np.ndarray) -> np.ndarray:
         """Ψ(s) for every state, shape ``(n_states, n_outputs)``."""

@@ -25,7 +25,9 @@ from gymnasium import spaces
 
 
 def _discrete_space(env: Any, n: int | None = None) -> spaces.Discrete:
-    space = getattr(env, "single_action_space", None) or env.action_space
+    space = getattr(env, "single_action_space", None)
+    if space is None:
+        space = env.action_space
     if not isinstance(space, spaces.Discrete):
         raise ValueError(f"invalid env action space {space}: expected a Discrete space")
     if n is not None and (space.n != n or space.start != 0):

@@ -138,7 +138,8 @@ def test_merged_potential_equals_the_sum_of_its_trees():
     trees = []
     for k in range(4):
         labels = np.sin((k + 1) * states[:, 0]) * (actions - 1) + states[:, 1] ** 2
-        trees.append(potential.fit_tree(states, actions, labels, step_size=0.7, seed=k))
+        text = potential.fit_tree(states, actions, labels, step_size=0.7, seed=k)
+        trees.append(lgb.Booster(model_str=text))
     query = rng.uniform(-1.5, 1.5, size=(50, 2))
     rows = potential.features(np.repeat(query, 3, axis=0), np.tile(np.arange(3), 50))
     expected = 1.0 + sum(tree.predict(rows, raw_score=True) for tree in trees).reshape(50, 3)
@@ -227,9 +228,9 @@ def test_tree_depth_binds_not_the_leaf_cap():
     actions = np.zeros(4000, dtype=np.int64)
     labels = rng.normal(size=4000)
     shallow = TreePotential(1, max_depth=3, min_leaf_fraction=1e-9)
-    shallow_tree = shallow.fit_tree(states, actions, labels, 1.0, seed=0)
+    shallow_tree = lgb.Booster(model_str=shallow.fit_tree(states, actions, labels, 1.0, seed=0))
     deep = TreePotential(1, max_depth=100, min_leaf_fraction=1e-9)
-    tree = deep.fit_tree(states, actions, labels, 1.0, seed=0)
+    tree = lgb.Booster(model_str=deep.fit_tree(states, actions, labels, 1.0, seed=0))
     assert shallow_tree.dump_model()["tree_info"][0]["num_leaves"] == 8
     # Noise labels with 1-example leaves: a depth-100 tree splits down to LightGBM's
     # resolution, one leaf per feature bin, far past what a leaf cap of 2^3 would allow.
@@ -390,7 +391,7 @@ def test_a_pruned_potential_grows_smaller_trees_that_lightgbm_reads_the_same():
     pruned = TreePotential(2, min_leaf_fraction=0.002, prune_fraction=1 / 3)
     leaves = []
     for potential in (grown, pruned):
-        tree = potential.fit_tree(states, actions, labels, 1.0, seed=3)
+        tree = lgb.Booster(model_str=potential.fit_tree(states, actions, labels, 1.0, seed=3))
         leaves.append(tree.dump_model()["tree_info"][0]["num_leaves"])
     # Noise on a two-region signal: pruning on the held-out third cuts most leaves.
     assert leaves[1] < leaves[0] / 3
