@@ -15,7 +15,7 @@ from agents.configs import named_params
 from agents.lspi import LSPI
 from agents.nppg import NPPG
 from agents.policyboost import PolicyBoost
-from agents.reinforce import TabularReinforce
+from agents.reinforce import Reinforce
 from agents.sarsa import SarsaLambda
 from pb_core.trajectory import Trajectory
 
@@ -23,7 +23,7 @@ LEARNERS: dict[str, type[Learner]] = {
     PolicyBoost.name: PolicyBoost,
     SarsaLambda.name: SarsaLambda,
     LSPI.name: LSPI,
-    TabularReinforce.name: TabularReinforce,
+    Reinforce.name: Reinforce,
     NPPG.name: NPPG,
 }
 """Every learner by name."""
@@ -62,8 +62,8 @@ __all__ = [
     "IterationRecord",
     "Learner",
     "PolicyBoost",
+    "Reinforce",
     "SarsaLambda",
-    "TabularReinforce",
     "Trajectory",
     "load",
     "make",

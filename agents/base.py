@@ -223,9 +223,10 @@ class Learner(ABC):
 
     def behaviour_probabilities(self, observations: np.ndarray) -> np.ndarray:
         """β(·|s), the policy as sampled (exploration included), ``(n, n_actions)``."""
+        preferences = self._preferences(self._checked(observations))
         if not isinstance(self.family, DiscreteFamily):
             raise TypeError("behaviour_probabilities is defined for discrete actions only")
-        return self.family.distribution(self._preferences(self._checked(observations)))
+        return self.family.distribution(preferences)
 
     def act(
         self,
@@ -303,6 +304,10 @@ class BatchLearner(Learner):
     labels and on fitting (Algorithm 1 lines 5-8 for PolicyBoost).
     """
 
+    def _sampling_family(self) -> PolicyFamily:
+        """The family Algorithm 1 line 4 samples with this iteration: the policy's own."""
+        return self.family
+
     @abstractmethod
     def _update(self, sampled: list[Trajectory]) -> tuple[float, float]:
         """Learn from this iteration's trajectories; return (label seconds, fit seconds)."""
@@ -312,7 +317,8 @@ class BatchLearner(Learner):
     ) -> tuple[list[Trajectory], tuple[float, float, float]]:
         clock = time.perf_counter()
         sampled = sample_trajectories(
-            env, self.family, self._preferences, self.n_trajectories, rng, seed=reset_seed
+            env, self._sampling_family(), self._preferences, self.n_trajectories, rng,
+            seed=reset_seed,
         )
         time_sampling = time.perf_counter() - clock
         time_labels, time_fit = self._update(sampled)

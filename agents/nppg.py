@@ -41,9 +41,9 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from agents.gibbs import GibbsTreeLearner
 from agents.policies import SAMPLINGS, DifferentiableFamily, GibbsFamily
-from agents.potential import TreePotential
+from agents.potential import TreePotential, VectorTreePotential
+from agents.tree_policy import TreePolicyLearner
 from pb_core.checks import check_choice, check_number, check_positive_int
 from pb_core.trajectory import Trajectory
 
@@ -71,12 +71,12 @@ def nppg_examples(
         gradient = family.gradient(t.preferences[steps], t.actions[steps])
         states.append(t.states[steps])
         actions.append(t.actions[steps])
-        labels.append(q_hat * gradient)
+        labels.append(q_hat.reshape(-1, *[1] * (gradient.ndim - 1)) * gradient)
     return np.concatenate(states), np.concatenate(actions), np.concatenate(labels)
 
 
-class NPPG(GibbsTreeLearner):
-    """NPPG on LightGBM regression trees, discrete actions (see the module docstring).
+class NPPG(TreePolicyLearner):
+    """NPPG on LightGBM regression trees, discrete or continuous actions (module docstring).
 
     Hyperparameters. The paper tuned NPPG per domain (section 4.2; the named
     configurations in ``agents/configs/nppg.toml``); the constructor defaults are its
@@ -85,7 +85,9 @@ class NPPG(GibbsTreeLearner):
     - ``step_size`` η > 0 (0.1): the t-th tree gets η/√t;
     - ``epsilon`` ε in [0, 1] (0.2), ε-greedy exploration;
     - ``sampling``: ``"gibbs"`` (draws from the Gibbs policy) or ``"greedy"`` (argmax Ψ,
-      ties uniform: the authors' sampler, :class:`agents.policies.GibbsFamily`);
+      ties uniform: the authors' sampler, :class:`agents.policies.GibbsFamily`; for
+      continuous actions :mod:`agents.tree_policy`);
+    - ``width`` σ > 0 (0.05): the Gaussian width of continuous actions (section 4.3);
     - ``stationary_rate`` in (0, 1] (0.7): the share of the horizon whose last steps
       give examples;
     - ``n_trajectories`` m (50), sampled per iteration;
@@ -102,6 +104,7 @@ class NPPG(GibbsTreeLearner):
         step_size: float = 0.1,
         epsilon: float = 0.2,
         sampling: str = "gibbs",
+        width: float = 0.05,
         stationary_rate: float = 0.7,
         n_trajectories: int = 50,
         tree_depth: int = 100,
@@ -111,6 +114,7 @@ class NPPG(GibbsTreeLearner):
     ):
         self.step_size = check_number("step_size", step_size, 0.0, open_low=True)
         self.epsilon = check_number("epsilon", epsilon, 0.0, 1.0)
+        self.width = check_number("width", width, 0.0, open_low=True)
         self.stationary_rate = check_number(
             "stationary_rate", stationary_rate, 0.0, 1.0, open_low=True
         )
@@ -123,7 +127,7 @@ class NPPG(GibbsTreeLearner):
         self.num_threads = check_positive_int("num_threads", num_threads)
         self.sampling = check_choice("sampling", sampling, SAMPLINGS)
         self.family = GibbsFamily(self.epsilon, self.sampling)
-        self.potential: TreePotential | None = None
+        self.potential: TreePotential | VectorTreePotential | None = None
 
     # ----- learning ----------------------------------------------------------------
 
@@ -139,7 +143,7 @@ class NPPG(GibbsTreeLearner):
 
         clock = time.perf_counter()
         tree_index = self.potential.n_trees + 1
-        self.potential.fit_tree(
+        self._fit_tree(
             states, actions, labels,
             step_size=self.step_size / math.sqrt(tree_index),
             seed=int(self._tree_rng.integers(0, 2**31 - 1)),

@@ -19,7 +19,9 @@ respect to the preferences, at the taken actions:
 - ``policy_probabilities(preferences, actions)``: π(a_t|s_t), the policy without
   exploration;
 - ``gradient(preferences, actions)``: ∂π(a_t|s_t)/∂Ψ (Eq. 3, Eq. 4);
-- ``log_gradient(preferences, actions)``: ∂ log β(a_t|s_t)/∂Ψ, the factor of Eq. 6.
+- ``log_gradient(preferences, actions)``: ∂ log β(a_t|s_t)/∂Ψ, the factor of Eq. 6;
+- ``log_behaviour(preferences, actions)``: log β(a_t|s_t), whose sum over a trajectory is
+  the log p^π(τ) of Eq. 6 and of the ranking objective.
 
 Random draws: one uniform per row for a discrete family (inverse CDF), one standard
 normal per action dimension and row for the Gaussian, from the generator given.
@@ -30,6 +32,7 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 
 import numpy as np
+from gymnasium import spaces
 
 from pb_core.checks import check_choice
 
@@ -45,6 +48,17 @@ def draw_categorical(distribution: np.ndarray, rng: np.random.Generator) -> np.n
     cumulative = np.cumsum(distribution, axis=1)
     u = rng.random(len(distribution))[:, None] * cumulative[:, -1:]
     return np.minimum((u >= cumulative).sum(axis=1), distribution.shape[1] - 1)
+
+
+def is_bounded_vector_box(space: spaces.Space) -> bool:
+    """Whether ``space`` is a continuous action space a Gaussian family covers: a
+    one-dimensional ``Box`` with finite bounds."""
+    return (
+        isinstance(space, spaces.Box)
+        and len(space.shape) == 1
+        and bool(np.all(np.isfinite(space.low)))
+        and bool(np.all(np.isfinite(space.high)))
+    )
 
 
 class PolicyFamily(ABC):
@@ -101,6 +115,11 @@ class DifferentiableFamily(PolicyFamily):
     @abstractmethod
     def log_gradient(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
         """∂ log β(a_t|s_t)/∂Ψ at the taken actions."""
+
+    @abstractmethod
+    def log_behaviour(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        """log β(a_t|s_t) of the differentiable policy with its exploration, the factors of
+        log p^π(τ) that depend on Ψ (Eq. 6)."""
 
 
 SAMPLINGS = ("gibbs", "greedy")
@@ -185,6 +204,13 @@ class GibbsFamily(DiscreteFamily, DifferentiableFamily):
             self.policy_probabilities(preferences, actions), preferences.shape[1]
         )
 
+    def log_behaviour(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        """log of the Gibbs behaviour (1 - ε)·π + ε/|A| under either sampling (the labels
+        treat a greedy sampler's trajectories as the Gibbs policy's)."""
+        return np.log(
+            self.behaviour_of(self.policy_probabilities(preferences, actions), preferences.shape[1])
+        )
+
     def log_gradient_of(self, policy_probs: np.ndarray, n_actions: int) -> np.ndarray:
         """∂ log β/∂Ψ from π(a_t|s_t) already computed."""
         behaviour = self.behaviour_of(policy_probs, n_actions)
@@ -209,49 +235,97 @@ class EpsilonGreedyFamily(DiscreteFamily):
 
 
 class GaussianFamily(DifferentiableFamily):
-    """A Gaussian policy per action dimension around the potential (paper, section 2.3):
+    """A Gaussian policy per action dimension around the potential (paper, section 2.3),
+    with ε-greedy exploration uniform in the action box [low, high]:
 
-        π(a|s) = Π_k N(a_k; Ψ_k(s), σ²),   a sample clipped to the action box [low, high].
+        π(a|s) = Π_k N(a_k; Ψ_k(s), σ²),          β(a|s) = (1 - ε)·π(a|s) + ε/V,
 
-    The density is the normalised Gaussian with the usual 2σ² (the paper's formula drops
-    the 2, which only rescales the gradient by 2, a factor the step size absorbs; the
-    normalised density makes the stored probabilities true densities). There is no
-    ε-greedy on top, so β = π. Preferences and actions are ``(n, k)``; the derivatives
-    are per dimension, ``(n, k)``:
+    V the box's volume, a Gaussian sample clipped to the box. With ε = 1 the family is
+    the uniform distribution over the box, which the authors' sampler used while Ψ had
+    no tree.
+
+    The density is the normalised Gaussian with the usual 2σ². The paper's formula (and
+    the authors' code) has exp(-(a - Ψ)²/σ²) under a 1/√(2πσ²) that does not normalise
+    it, while sampling a = Ψ + σ·N(0, 1); the usual form is the density of what is
+    sampled, so the stored probabilities are true densities, and its gradient is half
+    the paper's, a constant factor that the step size (and max-abs label scaling, which
+    removes it) absorbs. Preferences and actions are ``(n, k)``; the derivatives are per
+    dimension, ``(n, k)``:
 
         ∂π(a|s)/∂Ψ_k = π(a|s)·(a_k - Ψ_k(s))/σ²                      (Eq. 4)
-        ∂ log π(a|s)/∂Ψ_k = (a_k - Ψ_k(s))/σ².
+        ∂ log β(a|s)/∂Ψ_k = (1 - ε)·π(a|s)/β(a|s)·(a_k - Ψ_k(s))/σ²,
 
-    The greedy action is the mean, clipped. The stored probability of a clipped sample
-    is the density at the clipped action, the action the env received.
+    which is (a_k - Ψ_k(s))/σ² at ε = 0. The greedy action is the mean, clipped. The
+    probabilities of a clipped sample are the densities at the clipped action, the
+    action the env received.
+
+    Draws: k standard normals per row and, when 0 < ε < 1, first one uniform per row for
+    the exploration coin and k for the uniform action (ε = 1: only the k uniforms).
     """
 
-    def __init__(self, width: float, low: np.ndarray, high: np.ndarray):
+    def __init__(self, width: float, low: np.ndarray, high: np.ndarray, epsilon: float = 0.0):
         self.width = float(width)
         self.low = np.asarray(low, dtype=np.float64)
         self.high = np.asarray(high, dtype=np.float64)
+        self.epsilon = float(epsilon)
+        self.log_volume = float(np.sum(np.log(self.high - self.low)))
 
     def sample(
         self, preferences: np.ndarray, rng: np.random.Generator
     ) -> tuple[np.ndarray, np.ndarray]:
-        noise = rng.standard_normal(preferences.shape)
+        n, k = preferences.shape
+        if self.epsilon >= 1.0:
+            actions = rng.uniform(self.low, self.high, size=(n, k))
+            return actions, self.probabilities(preferences, actions)
+        exploring = rng.random(n) < self.epsilon if self.epsilon > 0 else None
+        uniform = rng.uniform(self.low, self.high, size=(n, k)) if self.epsilon > 0 else None
+        noise = rng.standard_normal((n, k))
         actions = np.clip(preferences + self.width * noise, self.low, self.high)
+        if exploring is not None:
+            actions = np.where(exploring[:, None], uniform, actions)
         return actions, self.probabilities(preferences, actions)
 
     def probabilities(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
-        return self.policy_probabilities(preferences, actions)
+        if self.epsilon == 0.0:
+            return self.policy_probabilities(preferences, actions)
+        uniform = np.exp(-self.log_volume)
+        if self.epsilon >= 1.0:
+            return np.full(len(actions), uniform)
+        return (1.0 - self.epsilon) * self.policy_probabilities(
+            preferences, actions
+        ) + self.epsilon * uniform
 
     def policy_probabilities(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        return np.exp(self.log_policy_probabilities(preferences, actions))
+
+    def log_policy_probabilities(
+        self, preferences: np.ndarray, actions: np.ndarray
+    ) -> np.ndarray:
+        """log π(a_t|s_t), summed over the dimensions (finite where π underflows)."""
         z = (actions - preferences) / self.width
         log_density = -0.5 * z**2 - np.log(self.width * np.sqrt(2.0 * np.pi))
-        return np.exp(log_density.sum(axis=1))
+        return log_density.sum(axis=1)
+
+    def log_behaviour(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        log_policy = self.log_policy_probabilities(preferences, actions)
+        if self.epsilon == 0.0:
+            return log_policy
+        if self.epsilon >= 1.0:
+            return np.full(len(actions), -self.log_volume)
+        return np.logaddexp(
+            np.log1p(-self.epsilon) + log_policy, np.log(self.epsilon) - self.log_volume
+        )
 
     def gradient(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
         density = self.policy_probabilities(preferences, actions)
-        return density[:, None] * self.log_gradient(preferences, actions)
+        return density[:, None] * (actions - preferences) / self.width**2
 
     def log_gradient(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
-        return (actions - preferences) / self.width**2
+        score = (actions - preferences) / self.width**2
+        if self.epsilon == 0.0:
+            return score
+        share = (1.0 - self.epsilon) * self.policy_probabilities(preferences, actions)
+        return (share / self.probabilities(preferences, actions))[:, None] * score
 
     def greedy(self, preferences: np.ndarray) -> np.ndarray:
         return np.clip(preferences, self.low, self.high)

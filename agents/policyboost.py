@@ -1,12 +1,15 @@
-"""PolicyBoost (Algorithm 1 of "Boosting Nonparametric Policies"), discrete actions.
+"""PolicyBoost (Algorithm 1 of "Boosting Nonparametric Policies"), discrete and continuous
+actions.
 
-The policy is a Gibbs (softmax) distribution over a potential Ψ(s, ·) that is an
-additive model of LightGBM regression trees (:mod:`agents.potential`), with ε-greedy
-exploration:
+Over discrete actions the policy is a Gibbs (softmax) distribution over a potential
+Ψ(s, ·) that is an additive model of LightGBM regression trees (:mod:`agents.potential`),
+with ε-greedy exploration:
 
     π(a|s) = exp Ψ(s, a) / Σ_b exp Ψ(s, b),      β(a|s) = (1 - ε)·π(a|s) + ε/|A|
 
-where β is the behaviour policy that samples the trajectories (line 4).
+where β is the behaviour policy that samples the trajectories (line 4). Over continuous
+actions it is a Gaussian around Ψ(s) in R^k (section "Continuous actions" below;
+:mod:`agents.tree_policy`).
 
 ## The gradient labels (line 5), derived
 
@@ -61,6 +64,36 @@ sampled) and reward r_t:
 
 then scaled as ``label_scaling`` says (the authors' code: by the max |label|).
 
+## Continuous actions (section 4.3, the helicopter)
+
+The potential is one additive model per action dimension, Ψ_k(s) from Ψ0 = 0, and the
+policy a Gaussian of width σ (``width``, the paper's δ = 0.05) per dimension,
+π(a|s) = Π_k N(a_k; Ψ_k(s), σ²), its samples clipped to the action box. The same
+pools, objectives and label scalings apply, with labels per dimension, one tree per
+dimension per iteration:
+
+- centralised (Eq. 6 with Eq. 4): y_itk = (1/M)·(R(τ_i) - R̄_S)·∂ log β(a_t|s_t)/∂Ψ_k,
+  which is (1/M)·(R(τ_i) - R̄_S)·(a_tk - Ψ_k(s_t))/σ² at ε = 0;
+- ranking: the discrete label with p_t = 1 and its factor (1 - p_t) replaced by
+  ∂ log π(a_t|s_t)/∂Ψ_k = (a_tk - Ψ_k(s_t))/σ², as the authors' code did, except that
+  theirs has 2(a_tk - Ψ_k)/σ² from its density exp(-(a - Ψ)²/σ²); ours is the
+  normalised density of what is sampled (:class:`agents.policies.GaussianFamily`), a
+  factor of 2 that max-abs scaling removes. Every L_i is 0, as in the authors' code
+  (its trajectory probability is the constant 1), so J_ij = 1, the likelihood term
+  vanishes, and the label is M·(R(τ_i) - R̄)·(a_tk - Ψ_k(s_t))/σ² before scaling. That
+  is a choice, measured: with the true log densities L_i grows by about 8 nats per
+  step, and its term multiplies the reward of the step, which on the helicopter is the
+  crash penalty -1748.78·(6000 - k) at the last one: those labels are about 10^5 times
+  the others, max-abs scaling zeroes everything else, and hovering stays at 6 steps
+  over 15 iterations.
+- the scalings take one largest magnitude over all dimensions' labels, as the
+  authors' code did.
+
+log p^π(τ_i), in the baseline of Eq. 6, sums the log densities of the taken actions
+under the current policy. With ``sampling="greedy"`` the first iteration's actions are
+uniform in the box, as the authors' code drew them before the first tree
+(:mod:`agents.tree_policy`).
+
 ## Demonstrations (section 3.5)
 
 Trajectories given as ``demonstrations`` enter Pool_best at initialisation and leave it
@@ -77,10 +110,10 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from agents.gibbs import GibbsTreeLearner
 from agents.policies import SAMPLINGS, GibbsFamily, softmax
 from agents.pools import BestPool, ReservoirPool
-from agents.potential import TreePotential
+from agents.potential import TreePotential, VectorTreePotential
+from agents.tree_policy import TreePolicyLearner
 from pb_core.checks import check_choice, check_number, check_positive_int
 from pb_core.trajectory import Trajectory
 
@@ -91,28 +124,27 @@ LABEL_SCALINGS = ("max_abs", "running_max", "none")
 
 def centralised_labels(
     trajectory_rewards: np.ndarray,
-    action_probs: list[np.ndarray],
-    epsilon: float,
-    n_actions: int,
+    log_probabilities: np.ndarray,
+    log_gradients: list[np.ndarray],
     baseline: str,
 ) -> list[np.ndarray]:
-    """The labels of Eq. 6 with Eq. 3 (module docstring), unscaled, one array per trajectory.
+    """The labels of Eq. 6 (module docstring), unscaled, one array per trajectory.
 
-    ``action_probs[i][t]`` is π(a_t|s_t) of trajectory i under the current policy.
+    ``log_probabilities[i]`` is log p^π(τ_i) and ``log_gradients[i]`` holds
+    ∂ log β(a_t|s_t)/∂Ψ for every step of trajectory i (``(n,)``, or ``(n, k)`` per action
+    dimension), both under the current policy (Eq. 3 or Eq. 4).
     """
     m = len(trajectory_rewards)
-    family = GibbsFamily(epsilon)
-    behaviour = [family.behaviour_of(p, n_actions) for p in action_probs]
     if baseline == "importance":
         # R̄_S of Eq. 6: weights 1/p^π(τ_i), normalised, computed in log space.
-        log_p = np.array([np.log(b).sum() for b in behaviour])
+        log_p = np.asarray(log_probabilities, dtype=np.float64)
         weights = softmax(-log_p[None, :])[0]
         mean_reward = float(weights @ trajectory_rewards)
     else:
         mean_reward = float(np.mean(trajectory_rewards))
     return [
-        (reward - mean_reward) / m * family.log_gradient_of(p, n_actions)
-        for reward, p in zip(trajectory_rewards, action_probs, strict=True)
+        (reward - mean_reward) / m * gradient
+        for reward, gradient in zip(trajectory_rewards, log_gradients, strict=True)
     ]
 
 
@@ -121,10 +153,14 @@ def ranking_labels(
     log_probabilities: np.ndarray,
     behaviour_probs: list[np.ndarray],
     step_rewards: list[np.ndarray],
+    log_gradients: list[np.ndarray] | None = None,
 ) -> list[np.ndarray]:
     """The authors' 2013 ranking-objective labels (module docstring), unscaled.
 
-    ``log_probabilities[i]`` is log p^π(τ_i) under the current policy.
+    ``log_probabilities[i]`` is log p^π(τ_i) under the current policy. With
+    ``log_gradients`` (continuous actions: ∂ log π(a_t|s_t)/∂Ψ_k, ``(n, k)`` per
+    trajectory) the labels are the continuous form, p_t = 1 and (1 - p_t) replaced by
+    the gradient; ``behaviour_probs`` is then unused.
     """
     rewards = np.asarray(trajectory_rewards, dtype=np.float64)
     scaled_log_p = np.asarray(log_probabilities, dtype=np.float64) / 1000.0
@@ -134,6 +170,11 @@ def ranking_labels(
     weight_sums = pair_weights.sum(axis=1)
     reward_terms = weight_sums * rewards - pair_weights @ rewards
     likelihood_terms = weight_sums * scaled_log_p - pair_weights @ scaled_log_p
+    if log_gradients is not None:
+        return [
+            (reward_terms[i] + likelihood_terms[i] * r)[:, None] * gradient
+            for i, (r, gradient) in enumerate(zip(step_rewards, log_gradients, strict=True))
+        ]
     return [
         (reward_terms[i] / p + likelihood_terms[i] * r) * p * (1.0 - p)
         for i, (p, r) in enumerate(zip(behaviour_probs, step_rewards, strict=True))
@@ -149,7 +190,7 @@ class _Sample:
     n_trees: int
 
 
-class PolicyBoost(GibbsTreeLearner):
+class PolicyBoost(TreePolicyLearner):
     """PolicyBoost, Algorithm 1, on LightGBM regression trees (see the module docstring).
 
     Hyperparameters. The defaults are the ``default`` configuration of
@@ -165,10 +206,14 @@ class PolicyBoost(GibbsTreeLearner):
     Algorithm 1 as written, ``config="authors"`` what the authors' code ran.
 
     - ``step_size`` η (> 0), the same for every iteration;
-    - ``epsilon`` ε in [0, 1], ε-greedy exploration;
+    - ``epsilon`` ε in [0, 1], ε-greedy exploration (a uniformly random action; in the
+      box for continuous actions);
     - ``sampling``: how line 4 draws actions, ``"gibbs"`` (from the Gibbs policy, as the
       paper writes it) or ``"greedy"`` (argmax Ψ, ties uniform, as the authors' code
-      ran; see :class:`agents.policies.GibbsFamily` for what each stores as p_t);
+      ran; see :class:`agents.policies.GibbsFamily` for what each stores as p_t, and
+      :mod:`agents.tree_policy` for continuous actions);
+    - ``width`` σ > 0, the Gaussian width of continuous actions (the paper's δ = 0.05,
+      section 4.3; unused for discrete actions);
     - ``tree_depth``, LightGBM's ``max_depth`` (see :mod:`agents.potential`);
     - ``pool_best`` b and ``pool_uniform`` u, the pool sizes (>= 0);
     - ``n_trajectories`` m (>= 1), trajectories sampled per iteration;
@@ -200,6 +245,7 @@ class PolicyBoost(GibbsTreeLearner):
         step_size: float = 1.0,
         epsilon: float = 0.0,
         sampling: str = "greedy",
+        width: float = 0.05,
         tree_depth: int = 100,
         pool_best: int = 10,
         pool_uniform: int = 10,
@@ -214,6 +260,7 @@ class PolicyBoost(GibbsTreeLearner):
     ):
         self.step_size = check_number("step_size", step_size, 0.0, open_low=True)
         self.epsilon = check_number("epsilon", epsilon, 0.0, 1.0)
+        self.width = check_number("width", width, 0.0, open_low=True)
         self.tree_depth = check_positive_int("tree_depth", tree_depth)
         self.pool_best = check_positive_int("pool_best", pool_best, minimum=0)
         self.pool_uniform = check_positive_int("pool_uniform", pool_uniform, minimum=0)
@@ -233,7 +280,7 @@ class PolicyBoost(GibbsTreeLearner):
             )
         self.sampling = check_choice("sampling", sampling, SAMPLINGS)
         self.family = GibbsFamily(self.epsilon, self.sampling)
-        self.potential: TreePotential | None = None
+        self.potential: TreePotential | VectorTreePotential | None = None
         self._best: BestPool | None = None
         self._uniform: ReservoirPool | None = None
 
@@ -257,12 +304,12 @@ class PolicyBoost(GibbsTreeLearner):
         # Line 5: gradient examples on S_t ∪ Pool_best ∪ Pool_uniform.
         clock = time.perf_counter()
         training = fresh + self._best.items + self._uniform.items
-        labels = self._labels(training, self.potential.n_actions)
+        labels = self._labels(training)
         time_labels = time.perf_counter() - clock
 
         # Lines 6-7: fit h_t to the examples, Ψ_t = Ψ_{t-1} + η·h_t.
         clock = time.perf_counter()
-        self.potential.fit_tree(
+        self._fit_tree(
             np.concatenate([s.trajectory.states for s in training]),
             np.concatenate([s.trajectory.actions for s in training]),
             labels,
@@ -288,26 +335,31 @@ class PolicyBoost(GibbsTreeLearner):
         sample.n_trees = self.potential.n_trees
         return sample.preferences
 
-    def _labels(self, training: list[_Sample], n_actions: int) -> np.ndarray:
-        """Line 5: one label per (s, a) of every training trajectory, concatenated."""
+    def _labels(self, training: list[_Sample]) -> np.ndarray:
+        """Line 5: one label per (s, a) of every training trajectory, concatenated (per
+        action dimension for continuous actions, ``(N, k)``)."""
         rewards = np.array([s.trajectory.trajectory_reward for s in training])
-        action_probs = []
+        # The ranking objective over continuous actions takes every log p^π(τ_i) as 0,
+        # as the authors' code did (module docstring).
+        constant_paths = self.continuous and self.objective == "ranking"
+        log_p, log_gradients = [], []
         for sample in training:
-            policy = softmax(self._current_preferences(sample))
-            steps = np.arange(sample.trajectory.length)
-            action_probs.append(policy[steps, sample.trajectory.actions])
+            preferences = self._current_preferences(sample)
+            actions = sample.trajectory.actions
+            if not constant_paths:
+                log_p.append(self.family.log_behaviour(preferences, actions).sum())
+            if self.objective == "centralised" or self.continuous:
+                log_gradients.append(self.family.log_gradient(preferences, actions))
+        if constant_paths:
+            log_p = [0.0] * len(training)
         if self.objective == "centralised":
-            labels = centralised_labels(
-                rewards, action_probs, self.epsilon, n_actions, self.baseline
-            )
+            labels = centralised_labels(rewards, np.array(log_p), log_gradients, self.baseline)
         else:
-            log_p = np.array(
-                [np.log(self.family.behaviour_of(p, n_actions)).sum() for p in action_probs]
-            )
             labels = ranking_labels(
-                rewards, log_p,
+                rewards, np.array(log_p),
                 [s.trajectory.behaviour_probs for s in training],
                 [s.trajectory.rewards for s in training],
+                log_gradients if self.continuous else None,
             )
         flat = np.concatenate(labels)
         largest = float(np.abs(flat).max())

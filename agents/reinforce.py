@@ -1,9 +1,12 @@
-"""REINFORCE (Williams 1992) with a tabular softmax policy, the paper's linear baseline.
+"""REINFORCE (Williams 1992), the paper's linear baseline: a tabular softmax policy over
+discrete actions, a linear Gaussian policy over continuous ones.
 
 Section 4.2: "we further employ REINFORCE with same parameters: η = 0.1, ε = 0, while
-the tabular representation [31] is used for REINFORCE."
+the tabular representation [31] is used for REINFORCE." Section 4.3 (the helicopter):
+"tabular representation would also cause such problem, so we have to use original
+features".
 
-## Representation
+## Representation, discrete actions
 The continuous state is discretised on a regular grid over the observation bounds
 (the env's Box, as its docstring states), ``bins`` cells per dimension (a state on or
 beyond a bound falls in the edge cell); the policy is a softmax over preferences
@@ -25,6 +28,21 @@ and the mean baseline b = (1/m) Σ_i R(τ_i):
 where w_t = (1 - ε)·π(a_t|s_t)/β(a_t|s_t) makes the sum the gradient of log β when
 ε > 0 (w_t = 1 at the paper's ε = 0, the issue's update). The factor 1/m makes it the
 REINFORCE estimate of the gradient of the expected R(τ) (paper, section 3.1).
+
+## Continuous actions (a bounded one-dimensional ``Box``)
+The policy is a Gaussian of width σ (``width``, the paper's δ = 0.05 of section 4.3)
+around a linear function of the raw observation, with ε-greedy exploration uniform in
+the action box (:class:`agents.policies.GaussianFamily`):
+
+    μ(s) = W·φ(s),  φ(s) = (s, 1),      π(a|s) = Π_k N(a_k; μ_k(s), σ²),
+
+W of shape (k, d + 1), all 0 at the start, samples clipped to the box. The same update
+with the Gaussian's score:
+
+    W += (η/m) Σ_i (R(τ_i) - b) Σ_t ∂ log β(a_t|s_t)/∂μ ⊗ φ(s_t),
+
+∂ log β/∂μ_k = (a_tk - μ_k(s_t))/σ² at ε = 0. The raw features are the observation as
+the env gives it (the helicopter's are within ±20).
 """
 
 from __future__ import annotations
@@ -36,7 +54,7 @@ import numpy as np
 from gymnasium import spaces
 
 from agents.base import BatchLearner
-from agents.policies import GibbsFamily, softmax
+from agents.policies import GaussianFamily, GibbsFamily, is_bounded_vector_box, softmax
 from pb_core.checks import check_number, check_positive_int
 from pb_core.trajectory import Trajectory
 
@@ -91,15 +109,43 @@ def reinforce_update(
     preferences += (step_size / m) * gradient
 
 
-class TabularReinforce(BatchLearner):
-    """REINFORCE on a tabular softmax policy (see the module docstring).
+def linear_features(states: np.ndarray) -> np.ndarray:
+    """φ(s) = (s, 1) for a batch ``(n, d)``."""
+    states = np.asarray(states, dtype=np.float64).reshape(len(states), -1)
+    return np.column_stack((states, np.ones(len(states))))
 
-    Hyperparameters, with the paper's defaults (section 4.2):
+
+def linear_gaussian_update(
+    weights: np.ndarray,
+    family: GaussianFamily,
+    states: list[np.ndarray],
+    actions: list[np.ndarray],
+    trajectory_rewards: np.ndarray,
+    step_size: float,
+) -> None:
+    """The continuous update of the module docstring, in place on ``weights`` (k, d + 1)."""
+    m = len(trajectory_rewards)
+    advantages = trajectory_rewards - trajectory_rewards.mean()
+    gradient = np.zeros_like(weights)
+    for advantage, s, a in zip(advantages, states, actions, strict=True):
+        features = linear_features(s)
+        score = family.log_gradient(features @ weights.T, a)
+        gradient += advantage * (score.T @ features)
+    weights += (step_size / m) * gradient
+
+
+class Reinforce(BatchLearner):
+    """REINFORCE on a tabular softmax policy (discrete actions) or a linear Gaussian one
+    (continuous actions), chosen by the env's action space (see the module docstring).
+
+    Hyperparameters, with the paper's defaults (sections 4.2 and 4.3):
 
     - ``step_size`` η > 0 (0.1);
     - ``epsilon`` ε in [0, 1] (0);
     - ``n_trajectories`` m >= 1 (50);
-    - ``bins`` >= 1, grid cells per state dimension (10, justified in the module docstring).
+    - ``bins`` >= 1, grid cells per state dimension (10, justified in the module
+      docstring; discrete actions);
+    - ``width`` σ > 0, the Gaussian width (0.05; continuous actions).
     """
 
     name: ClassVar[str] = "reinforce"
@@ -110,28 +156,40 @@ class TabularReinforce(BatchLearner):
         epsilon: float = 0.0,
         n_trajectories: int = 50,
         bins: int = 10,
+        width: float = 0.05,
     ):
         self.step_size = check_number("step_size", step_size, 0.0, open_low=True)
         self.epsilon = check_number("epsilon", epsilon, 0.0, 1.0)
         self.n_trajectories = check_positive_int("n_trajectories", n_trajectories)
         self.bins = check_positive_int("bins", bins)
+        self.width = check_number("width", width, 0.0, open_low=True)
         self.family = GibbsFamily(self.epsilon)
         self.grid: Grid | None = None
         self.preferences: np.ndarray | None = None
+        self.weights: np.ndarray | None = None  # continuous actions: W of μ(s) = W·φ(s)
 
     # ----- the policy --------------------------------------------------------------
 
     def _preferences(self, states: np.ndarray) -> np.ndarray:
-        """θ[c(s), ·], the table rows of the states' cells."""
+        """θ[c(s), ·], the table rows of the states' cells, or μ(s) = W·φ(s)."""
+        if self.weights is not None:
+            return linear_features(states) @ self.weights.T
         return self.preferences[self._trained(self.grid).cells(states)]
 
     # ----- learning ----------------------------------------------------------------
 
     def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:
-        if not isinstance(env.single_action_space, spaces.Discrete):
+        action_space = env.single_action_space
+        if is_bounded_vector_box(action_space):
+            self._linear_policy(action_space.low, action_space.high)
+            self.weights = np.zeros(
+                (action_space.shape[0], int(np.prod(env.single_observation_space.shape)) + 1)
+            )
+            return
+        if not isinstance(action_space, spaces.Discrete):
             raise ValueError(
-                f"invalid env action space {env.single_action_space}: tabular REINFORCE "
-                "needs a Discrete action space"
+                f"invalid env action space {action_space}: expected Discrete(n) (tabular "
+                "REINFORCE) or a bounded one-dimensional Box (linear Gaussian REINFORCE)"
             )
         space = env.single_observation_space
         if not isinstance(space, spaces.Box):
@@ -147,8 +205,20 @@ class TabularReinforce(BatchLearner):
         self.grid = Grid(space.low, space.high, self.bins)
         self.preferences = np.zeros((self.grid.n_cells, n_actions))
 
+    def _linear_policy(self, low: np.ndarray, high: np.ndarray) -> None:
+        self.grid = None
+        self.preferences = None
+        self.family = GaussianFamily(self.width, low, high, self.epsilon)
+
     def _update(self, sampled: list[Trajectory]) -> tuple[float, float]:
         clock = time.perf_counter()
+        if self.weights is not None:
+            linear_gaussian_update(
+                self.weights, self.family,
+                [t.states for t in sampled], [t.actions for t in sampled],
+                np.array([t.trajectory_reward for t in sampled]), self.step_size,
+            )
+            return 0.0, time.perf_counter() - clock
         reinforce_update(
             self.preferences,
             [self.grid.cells(t.states) for t in sampled],
@@ -162,6 +232,12 @@ class TabularReinforce(BatchLearner):
     # ----- persistence -------------------------------------------------------------
 
     def _state(self) -> dict[str, Any]:
+        if self.weights is not None:
+            return {
+                "action_low": self.family.low.tolist(),
+                "action_high": self.family.high.tolist(),
+                "weights": self.weights.tolist(),
+            }
         return {
             "low": self._trained(self.grid).low.tolist(),
             "high": self.grid.high.tolist(),
@@ -169,6 +245,19 @@ class TabularReinforce(BatchLearner):
         }
 
     def _restore(self, state: dict[str, Any]) -> None:
+        if "weights" in state:
+            self._linear_policy(
+                np.array(state["action_low"], dtype=np.float64),
+                np.array(state["action_high"], dtype=np.float64),
+            )
+            weights = np.asarray(state["weights"], dtype=np.float64)
+            if weights.shape != (len(self.family.low), int(np.prod(self.observation_shape)) + 1):
+                raise ValueError(
+                    f"invalid REINFORCE state: weights of shape {weights.shape}, expected "
+                    f"({len(self.family.low)}, {int(np.prod(self.observation_shape)) + 1})"
+                )
+            self.weights = weights
+            return
         self.grid = Grid(state["low"], state["high"], self.bins)
         preferences = np.asarray(state["preferences"], dtype=np.float64)
         if preferences.ndim != 2 or len(preferences) != self.grid.n_cells:
@@ -177,3 +266,4 @@ class TabularReinforce(BatchLearner):
                 f"expected ({self.grid.n_cells}, n_actions)"
             )
         self.preferences = preferences
+

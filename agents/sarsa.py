@@ -35,6 +35,13 @@ step, so that Sarsa(λ) sits on the same x-axis as the policy-gradient learners.
 episode starts with fresh traces; α carries over between episodes (it only shrinks).
 An iteration's whole time is reported as ``time_sampling``: acting and updating
 interleave.
+
+Continuous actions (the helicopter). Sarsa(λ) picks among a finite ``action_set``: Q
+has one weight vector per listed action, and the env receives the listed action's
+vector (recorded in the trajectory and returned by ``act``). The paper's helicopter run
+cut the order from 3 to 2, whose 531,441 features per action are too many to update at
+every step; ``agents/configs/sarsa.toml`` holds the feasible configuration that runs
+here (order 1, nine actions around the hover trim).
 """
 
 from __future__ import annotations
@@ -43,6 +50,7 @@ import time
 from typing import Any, ClassVar
 
 import numpy as np
+from gymnasium import spaces
 
 from agents.base import Learner
 from agents.episodes import env_horizon
@@ -97,7 +105,10 @@ class SarsaLambda(LinearQPolicy, Learner):
     - ``trace_decay`` λ in [0, 1] (0.9), accumulating traces;
     - ``epsilon`` ε in [0, 1] (0.01), ε-greedy;
     - ``step_size``: α before any bound (1.0, Dabney & Barto); the bounded α is ``alpha``;
-    - ``n_trajectories`` m (50): episodes per iteration.
+    - ``n_trajectories`` m (50): episodes per iteration;
+    - ``action_set``: for a ``Box`` action space, the actions Sarsa(λ) chooses among, a
+      list of action vectors inside the box (None on a ``Discrete`` space; module
+      docstring).
     """
 
     name: ClassVar[str] = "sarsa"
@@ -110,6 +121,7 @@ class SarsaLambda(LinearQPolicy, Learner):
         epsilon: float = 0.01,
         step_size: float = 1.0,
         n_trajectories: int = 50,
+        action_set: list[list[float]] | None = None,
     ):
         self.order = check_positive_int("order", order, minimum=0)
         self.discount = check_number("discount", discount, 0.0, 1.0)
@@ -117,6 +129,9 @@ class SarsaLambda(LinearQPolicy, Learner):
         self.epsilon = check_number("epsilon", epsilon, 0.0, 1.0)
         self.step_size = check_number("step_size", step_size, 0.0, open_low=True)
         self.n_trajectories = check_positive_int("n_trajectories", n_trajectories)
+        # The hyperparameter as plain lists (get_params, saving); the vectors as an array.
+        self._action_vectors = _checked_action_set(action_set)
+        self.action_set = None if self._action_vectors is None else self._action_vectors.tolist()
         self.family = EpsilonGreedyFamily(self.epsilon)
         self.q: LinearQ | None = None
         self.alpha = self.step_size
@@ -133,9 +148,43 @@ class SarsaLambda(LinearQPolicy, Learner):
                 "another on a one-row vector env"
             )
         self.q = LinearQ.for_spaces(
-            env.single_observation_space, env.single_action_space, self.order
+            env.single_observation_space, self._choice_space(env.single_action_space), self.order
         )
         self.alpha = self.step_size
+
+    def _choice_space(self, action_space: Any) -> Any:
+        """The discrete space Q is over: the env's, or the indices of ``action_set``."""
+        if self.action_set is None:
+            if isinstance(action_space, spaces.Box):
+                raise ValueError(
+                    f"invalid env action space {action_space}: Sarsa(λ) chooses among "
+                    "discrete actions, pass action_set (a list of action vectors in the box)"
+                )
+            return action_space
+        vectors = self._action_vectors
+        if not isinstance(action_space, spaces.Box) or action_space.shape != vectors.shape[1:]:
+            raise ValueError(
+                f"invalid env action space {action_space}: action_set holds actions of "
+                f"shape ({vectors.shape[1]},), expected a Box of that shape"
+            )
+        inside = np.all((vectors >= action_space.low) & (vectors <= action_space.high), axis=1)
+        if not inside.all():
+            bad = int(np.flatnonzero(~inside)[0])
+            raise ValueError(
+                f"invalid action_set[{bad}] {vectors[bad].tolist()}: expected an action inside "
+                f"the box [{action_space.low.tolist()}, {action_space.high.tolist()}]"
+            )
+        return spaces.Discrete(len(vectors))
+
+    def act(
+        self,
+        observations: np.ndarray,
+        deterministic: bool = False,
+        rng: np.random.Generator | None = None,
+    ) -> np.ndarray:
+        """The chosen actions; with ``action_set``, the listed action vectors."""
+        choices = super().act(observations, deterministic, rng)
+        return choices if self._action_vectors is None else self._action_vectors[choices]
 
     def _iteration(
         self, env: Any, rng: np.random.Generator, reset_seed: int | None
@@ -165,10 +214,13 @@ class SarsaLambda(LinearQPolicy, Learner):
         features = basis.features(state)
         action, probability = self._choose(weights @ features, rng)
         states, actions, probabilities, rewards = [], [], [], []
+        action_set = self._action_vectors
         step_action = np.zeros(1, dtype=np.int64)
         while True:
             step_action[0] = action
-            observations, reward, terminated, truncated, info = env.step(step_action)
+            observations, reward, terminated, truncated, info = env.step(
+                step_action if action_set is None else action_set[step_action]
+            )
             states.append(state)
             actions.append(action)
             probabilities.append(probability)
@@ -192,9 +244,10 @@ class SarsaLambda(LinearQPolicy, Learner):
                 break
             features, action = next_features, next_action
         scoring = scoring_of(env)
+        chosen = np.array(actions, dtype=np.int64)
         return Trajectory(
             states=np.array(states),
-            actions=np.array(actions, dtype=np.int64),
+            actions=chosen if action_set is None else action_set[chosen],
             behaviour_probs=np.array(probabilities),
             rewards=np.array(rewards),
             terminated=bool(terminated[0]),
@@ -212,3 +265,19 @@ class SarsaLambda(LinearQPolicy, Learner):
     def _restore(self, state: dict[str, Any]) -> None:
         self.q = LinearQ.from_state(state["q"])
         self.alpha = float(state["alpha"])
+
+
+def _checked_action_set(action_set: Any) -> np.ndarray | None:
+    """``action_set`` as a float64 ``(n, k)`` array of finite actions, n >= 1, or None."""
+    if action_set is None:
+        return None
+    try:
+        array = np.array(action_set, dtype=np.float64)
+    except (TypeError, ValueError):
+        array = None
+    if array is None or array.ndim != 2 or len(array) == 0 or not np.isfinite(array).all():
+        raise ValueError(
+            f"invalid action_set {action_set!r}: expected a non-empty list of finite action "
+            "vectors of one length"
+        )
+    return array

@@ -1,6 +1,7 @@
-"""The machinery shared by the three classic domains: one batched dynamics, two envs.
+"""The machinery shared by the classic domains and the helicopter: one batched dynamics,
+two envs.
 
-Each domain (Corridor World, Mountain Car, Acrobot) is written once, as a
+Each domain (Corridor World, Mountain Car, Acrobot, Helicopter Hover) is written once, as a
 :class:`BatchedDynamics`: numpy functions over a batch of states, shape ``(n, d)``.
 :class:`ClassicEnv` (a ``gymnasium.Env``) runs it on a batch of one and
 :class:`ClassicVectorEnv` (a ``gymnasium.vector.VectorEnv``) on a batch of
@@ -36,7 +37,15 @@ space's dtype, so a float action reaches a continuous domain untruncated.
 
 Scoring. Both envs' instance metadata carry the dynamics'
 :attr:`BatchedDynamics.episode_scoring` as ``metadata["episode_scoring"]``
-(:mod:`pb_core.scoring`): steps to goal for the three classic domains.
+(:mod:`pb_core.scoring`): steps to goal for the three classic domains, hovering steps
+for the helicopter.
+
+Info. A dynamics may report per-row facts of the states it reached
+(:meth:`BatchedDynamics.infos`: the helicopter's hovering steps and crash cause); the
+classic goal domains report none, so their ``info`` is ``{}``. The single env's
+``info`` holds its row's values as Python scalars; the vector env's holds the arrays,
+each ``key`` with its Gymnasium mask ``_key`` (which rows have a value), as
+Gymnasium's own vector envs batch the infos of their sub-envs.
 """
 
 from __future__ import annotations
@@ -109,6 +118,17 @@ class BatchedDynamics:
         """The observations of a batch of states (a fresh array)."""
         return states.copy()
 
+    def infos(
+        self, states: np.ndarray, terminated: np.ndarray
+    ) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+        """The info of a batch of states the envs return, after a reset or a step.
+
+        ``{key: (values, mask)}``: ``values`` an array of shape ``(n,)`` (an object array
+        for strings), ``mask`` a bool array of shape ``(n,)`` saying which rows have a
+        value. ``terminated`` is the step's (all False after a reset). By default, none.
+        """
+        return {}
+
     def draw(self, surface: Any, state: np.ndarray) -> None:
         """Paint one state on a pygame surface of size :attr:`screen_size`."""
         raise NotImplementedError
@@ -151,7 +171,9 @@ class ClassicEnv(gym.Env[np.ndarray, Any]):
             self.state = self._fixed_start_state.copy()
         if self.render_mode == "human":
             self.render()
-        return self.dynamics.observe(self.state[None])[0], {}
+        states = self.state[None]
+        info = row_info(self.dynamics.infos(states, np.zeros(1, dtype=np.bool_)))
+        return self.dynamics.observe(states)[0], info
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if self.state is None:
@@ -164,7 +186,8 @@ class ClassicEnv(gym.Env[np.ndarray, Any]):
         if self.render_mode == "human":
             self.render()
         observation = self.dynamics.observe(next_states)[0]
-        return observation, float(rewards[0]), bool(terminated[0]), False, {}
+        info = row_info(self.dynamics.infos(next_states, terminated))
+        return observation, float(rewards[0]), bool(terminated[0]), False, info
 
     def render(self) -> np.ndarray | None:
         if self.render_mode is None:
@@ -281,7 +304,7 @@ class ClassicVectorEnv(VectorEnv):
         self.steps = np.zeros(self.num_envs, dtype=np.int64)
         self.prev_done = np.zeros(self.num_envs, dtype=np.bool_)
         self._num_prev_done = 0
-        return self.dynamics.observe(self.states), {}
+        return self.dynamics.observe(self.states), self._reset_info()
 
     def _reset_rows(
         self, mask: np.ndarray, seed: int | None
@@ -295,7 +318,10 @@ class ClassicVectorEnv(VectorEnv):
         self.steps[mask] = 0
         self.prev_done[mask] = False
         self._num_prev_done = int(self.prev_done.sum())
-        return self.dynamics.observe(self.states), {}
+        return self.dynamics.observe(self.states), self._reset_info()
+
+    def _reset_info(self) -> dict[str, Any]:
+        return vector_info(self.dynamics.infos(self.states, np.zeros(self.num_envs, np.bool_)))
 
     def step(
         self, actions: Any
@@ -325,7 +351,8 @@ class ClassicVectorEnv(VectorEnv):
             self._freezes_ended_rows,
         )
         self.states = next_states
-        return self.dynamics.observe(next_states), rewards, terminated, truncated, {}
+        info = vector_info(self.dynamics.infos(next_states, terminated))
+        return self.dynamics.observe(next_states), rewards, terminated, truncated, info
 
     def render(self) -> list[np.ndarray] | None:
         """One rgb frame per row (Gymnasium's convention for vector envs)."""
@@ -344,6 +371,20 @@ class ClassicVectorEnv(VectorEnv):
             ]
         finally:
             canvas.close()
+
+
+def row_info(infos: dict[str, tuple[np.ndarray, np.ndarray]]) -> dict[str, Any]:
+    """The single env's info: the values of its one row as Python scalars (module docstring)."""
+    return {key: values[:1].tolist()[0] for key, (values, mask) in infos.items() if mask[0]}
+
+
+def vector_info(infos: dict[str, tuple[np.ndarray, np.ndarray]]) -> dict[str, Any]:
+    """The vector env's info: each key's array and its mask ``_key`` (module docstring)."""
+    info: dict[str, Any] = {}
+    for key, (values, mask) in infos.items():
+        info[key] = values
+        info[f"_{key}"] = mask
+    return info
 
 
 @numba.njit(cache=True)

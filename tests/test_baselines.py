@@ -103,5 +103,5 @@ def test_missing_named_configurations_are_clear_errors():
     with pytest.raises(ValueError, match="unknown configuration 'best' of 'nppg': expected "
                                          "one of tuned, authors"):
         agents.make("nppg", config="best")
-    with pytest.raises(ValueError, match="'sarsa' has no named configurations"):
-        named_params("sarsa", "tuned", "MountainCar-PB-v0")
+    with pytest.raises(ValueError, match="'lspi' has no named configurations"):
+        named_params("lspi", "tuned", "MountainCar-PB-v0")

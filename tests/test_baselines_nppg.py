@@ -42,16 +42,13 @@ def test_reward_to_go_is_undiscounted():
 def test_step_sizes_shrink_as_one_over_root_t():
     learner = NPPG(step_size=0.3, n_trajectories=3)
     seen = []
-    original = learner._new_potential
+    original = learner._fit_tree
 
-    def spy(n_actions):
-        potential = original(n_actions)
-        fit = potential.fit_tree
-        potential.fit_tree = lambda *a, step_size, seed: (seen.append(step_size), fit(
-            *a, step_size=step_size, seed=seed))[1]
-        return potential
+    def spy(*args, step_size, seed):
+        seen.append(step_size)
+        return original(*args, step_size=step_size, seed=seed)
 
-    learner._new_potential = spy
+    learner._fit_tree = spy
     learner.learn("CorridorWorld-PB-v0", 4, seed=0)
     assert seen == pytest.approx([0.3 / math.sqrt(t) for t in range(1, 5)], rel=1e-15)
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import pb_envs  # noqa: F401  (registers the env ids)
-from agents.reinforce import Grid, TabularReinforce, reinforce_update
+from agents.reinforce import Grid, Reinforce, reinforce_update
 
 
 class TwoArmedBandit(gym.vector.VectorEnv):
@@ -35,7 +35,7 @@ class TwoArmedBandit(gym.vector.VectorEnv):
 
 
 def test_reinforce_converges_to_the_better_arm_of_a_bandit():
-    learner = TabularReinforce(step_size=1.0, n_trajectories=20, bins=1)
+    learner = Reinforce(step_size=1.0, n_trajectories=20, bins=1)
     history = learner.learn(TwoArmedBandit(20), 300, seed=0)
     assert learner.behaviour_probabilities(np.zeros((1, 1)))[0, 1] > 0.95
     assert np.mean([r.mean_return for r in history[-20:]]) > 0.4  # the better arm pays 0.5
@@ -77,14 +77,14 @@ def test_reinforce_learns_corridor_and_mountain_car(tmp_path):
     and the CI budget ends before it shows (the benchmark runs η = 0.1); a random policy
     never reaches the goal in 2000 steps: the last 5 iterations must average under 1000.
     """
-    corridor = TabularReinforce(n_trajectories=10)
+    corridor = Reinforce(n_trajectories=10)
     history = corridor.learn("CorridorWorld-PB-v0", 30, seed=0)
     assert np.mean([r.mean_steps for r in history[-5:]]) < 120
-    car = TabularReinforce(step_size=1.0, n_trajectories=10)
+    car = Reinforce(step_size=1.0, n_trajectories=10)
     history = car.learn("MountainCar-PB-v0", 30, seed=0)
     assert np.mean([r.mean_steps for r in history[-5:]]) < 1000
     car.save(tmp_path / "reinforce.json")
-    loaded = TabularReinforce.load(tmp_path / "reinforce.json")
+    loaded = Reinforce.load(tmp_path / "reinforce.json")
     states = np.random.default_rng(0).uniform([-1.2, -0.07], [0.6, 0.07], size=(100, 2))
     assert np.array_equal(
         loaded.behaviour_probabilities(states), car.behaviour_probabilities(states)

@@ -13,7 +13,7 @@ from pb_bench.cli import main
 def test_envs_lists_every_id_with_its_horizon(capsys):
     assert main(["envs"]) == 0
     out = capsys.readouterr().out
-    for env_id, horizon in zip(pb_envs.ENV_IDS, (200, 2000, 2000, 4000), strict=True):
+    for env_id, horizon in zip(pb_envs.ENV_IDS, (200, 2000, 2000, 6000, 4000), strict=True):
         assert re.search(rf"^{env_id}\s+horizon\s+{horizon}\b", out, re.MULTILINE)
 
 

@@ -8,16 +8,24 @@ import pytest
 
 import agents
 import pb_envs  # noqa: F401  (registers the env ids)
+from agents.policies import GibbsFamily
 from agents.policyboost import PolicyBoost, centralised_labels, ranking_labels
 from agents.pools import BestPool, ReservoirPool
 from agents.potential import DEDUPLICATE_FROM, TreePotential, VectorTreePotential
 from pb_core.trajectory import Trajectory
 
 
+def _gibbs_terms(probs, epsilon=0.0, n_actions=2):
+    """log p^π(τ) and ∂ log β/∂Ψ per step from the steps' π(a_t|s_t) (Eq. 3)."""
+    family = GibbsFamily(epsilon)
+    log_p = np.array([np.log(family.behaviour_of(p, n_actions)).sum() for p in probs])
+    return log_p, [family.log_gradient_of(p, n_actions) for p in probs]
+
+
 def test_centralised_labels_plain_mean_by_hand():
     rewards = np.array([0.5, -1.0])
     probs = [np.array([0.5, 0.25]), np.array([0.8])]
-    labels = centralised_labels(rewards, probs, epsilon=0.0, n_actions=2, baseline="mean")
+    labels = centralised_labels(rewards, *_gibbs_terms(probs), baseline="mean")
     # R̄ = -0.25, M = 2, label = (R - R̄)/M · (1 - π) when ε = 0.
     assert np.allclose(labels[0], [0.375 * 0.5, 0.375 * 0.75], rtol=0, atol=1e-15)
     assert np.allclose(labels[1], [-0.375 * 0.2], rtol=0, atol=1e-15)
@@ -26,7 +34,7 @@ def test_centralised_labels_plain_mean_by_hand():
 def test_centralised_labels_importance_weighted_by_hand():
     rewards = np.array([0.5, -1.0])
     probs = [np.array([0.5, 0.25]), np.array([0.8])]
-    labels = centralised_labels(rewards, probs, epsilon=0.0, n_actions=2, baseline="importance")
+    labels = centralised_labels(rewards, *_gibbs_terms(probs), baseline="importance")
     # p(τ0) = 0.125, p(τ1) = 0.8: weights 8 and 1.25, normalised.
     mean = (8 * 0.5 + 1.25 * -1.0) / 9.25
     assert np.allclose(labels[0], [(0.5 - mean) / 2 * 0.5, (0.5 - mean) / 2 * 0.75], atol=1e-15)
@@ -36,8 +44,7 @@ def test_centralised_labels_importance_weighted_by_hand():
 def test_centralised_labels_account_for_epsilon_greedy_behaviour():
     rewards = np.array([1.0, 0.0])
     probs = [np.array([0.6]), np.array([0.1])]
-    epsilon, n_actions = 0.3, 3
-    labels = centralised_labels(rewards, probs, epsilon, n_actions, baseline="mean")
+    labels = centralised_labels(rewards, *_gibbs_terms(probs, 0.3, 3), baseline="mean")
     for reward, p, label in ((1.0, 0.6, labels[0][0]), (0.0, 0.1, labels[1][0])):
         behaviour = 0.7 * p + 0.1
         assert label == pytest.approx((reward - 0.5) / 2 * 0.7 * p * (1 - p) / behaviour, abs=1e-15)
@@ -79,9 +86,9 @@ def _pooled(reward_sum, actions, reached):
 
 def test_learner_scales_labels_by_their_largest_magnitude():
     learner = PolicyBoost(objective="centralised")
-    learner.potential = learner._new_potential(2)
+    learner._discrete_policy(2)
     sample = _pooled
-    labels = learner._labels([sample(0.0, [0, 1], True), sample(-1.0, [1, 1, 0], False)], 2)
+    labels = learner._labels([sample(0.0, [0, 1], True), sample(-1.0, [1, 1, 0], False)])
     assert np.abs(labels).max() == pytest.approx(1.0)
     # Ψ0 is uniform, so every label is the trajectory's (R - R̄) up to the common scale.
     assert labels[0] == labels[1] > 0 > labels[2] == labels[3] == labels[4]
@@ -89,17 +96,17 @@ def test_learner_scales_labels_by_their_largest_magnitude():
 
 def test_running_max_scaling_keeps_later_labels_relative_to_the_largest_so_far():
     learner = PolicyBoost(objective="centralised", label_scaling="running_max")
-    learner.potential = learner._new_potential(2)
+    learner._discrete_policy(2)
     learner._label_unit = 0.0
-    wide = learner._labels([_pooled(0.0, [0, 1], True), _pooled(-1.0, [1, 1, 0], False)], 2)
+    wide = learner._labels([_pooled(0.0, [0, 1], True), _pooled(-1.0, [1, 1, 0], False)])
     assert np.abs(wide).max() == pytest.approx(1.0)
     # Two trajectories that agree more: R(τ) differ by 0.09 against 0.2 before, so the
     # labels are 0.45 of the run's unit (max_abs would blow them back up to 1).
-    close = learner._labels([_pooled(0.0, [0, 1], True), _pooled(-0.1, [1, 1], True)], 2)
+    close = learner._labels([_pooled(0.0, [0, 1], True), _pooled(-0.1, [1, 1], True)])
     unscaled = PolicyBoost(objective="centralised", label_scaling="none")
-    unscaled.potential = unscaled._new_potential(2)
-    raw_wide = unscaled._labels([_pooled(0.0, [0, 1], True), _pooled(-1.0, [1, 1, 0], False)], 2)
-    raw_close = unscaled._labels([_pooled(0.0, [0, 1], True), _pooled(-0.1, [1, 1], True)], 2)
+    unscaled._discrete_policy(2)
+    raw_wide = unscaled._labels([_pooled(0.0, [0, 1], True), _pooled(-1.0, [1, 1, 0], False)])
+    raw_close = unscaled._labels([_pooled(0.0, [0, 1], True), _pooled(-0.1, [1, 1], True)])
     assert np.allclose(close, raw_close / np.abs(raw_wide).max(), rtol=1e-12)
     assert np.abs(close).max() == pytest.approx(0.45)
 
@@ -375,11 +382,21 @@ def test_the_named_configurations_are_what_the_paper_and_the_authors_ran():
     assert authors.prune_fraction == pytest.approx(1 / 3)
     # The constructor's defaults are the default configuration.
     assert agents.make("policyboost", config="default").get_params() == PolicyBoost().get_params()
-    # One configuration for every domain (the paper's claim): no per-env tables.
+    # One configuration for every discrete domain (the paper's claim); the continuous
+    # policy of the helicopter has its own leaves and pools (its table, pinned here).
     for config in available("policyboost"):
-        assert agents.make("policyboost", config=config).get_params() == agents.make(
-            "policyboost", config=config, env_id="Acrobot-PB-v0"
-        ).get_params()
+        for env_id in ("CorridorWorld-PB-v0", "MountainCar-PB-v0", "Acrobot-PB-v0", "PacMan-PB-v0"):
+            assert agents.make("policyboost", config=config).get_params() == agents.make(
+                "policyboost", config=config, env_id=env_id
+            ).get_params()
+    helicopter = "HelicopterHover-PB-v0"
+    assert named_params("policyboost", "authors", helicopter) == {
+        **named_params("policyboost", "authors"), "pool_best": 0, "pool_uniform": 0,
+    }
+    assert named_params("policyboost", "default", helicopter) == {
+        **named_params("policyboost", "default"), "min_leaf_fraction": 0.25, "pool_uniform": 0,
+    }
+    assert named_params("policyboost", "paper", helicopter) == named_params("policyboost", "paper")
 
 
 def test_a_pruned_potential_grows_smaller_trees_that_lightgbm_reads_the_same():

@@ -2,7 +2,9 @@
 
 A file's top-level tables are configurations, by name. A configuration's plain keys
 are constructor arguments on every env; a sub-table named by an env id adds or
-overrides arguments on that env (NPPG's tuned settings differ per domain). For example::
+overrides arguments on that env, and an env without one gets the plain keys alone. A
+configuration of sub-tables only (NPPG's tuned settings, which differ per domain) is
+set per env: it names exactly the envs it has settings for. For example::
 
     [authors]
     objective = "ranking"
@@ -38,13 +40,13 @@ def named_params(learner: str, config: str, env_id: str | None = None) -> dict[s
     table = _configuration(learner, config)
     params = {key: value for key, value in table.items() if not isinstance(value, dict)}
     per_env = configured_envs(learner, config)
-    if per_env:
-        if env_id not in per_env:
-            raise ValueError(
-                f"invalid env_id {env_id!r} for configuration {config!r} of {learner!r}: "
-                f"it is set per env, expected one of {', '.join(per_env)}"
-            )
+    if env_id in per_env:
         params.update(table[env_id])
+    elif per_env and not params:
+        raise ValueError(
+            f"invalid env_id {env_id!r} for configuration {config!r} of {learner!r}: "
+            f"it is set per env, expected one of {', '.join(per_env)}"
+        )
     from agents import LEARNERS
 
     accepted = set(inspect.signature(LEARNERS[learner]).parameters)

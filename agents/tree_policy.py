@@ -1,0 +1,143 @@
+"""The policy half that PolicyBoost and NPPG share: a policy family over a tree potential.
+
+Discrete actions (paper, section 2.3): a Gibbs policy over Ψ(s, ·), a
+:class:`~agents.potential.TreePotential` (one model over the state and the action),
+with ε-greedy exploration,
+
+    π(a|s) = exp Ψ(s, a) / Σ_b exp Ψ(s, b),          β(a|s) = (1 - ε)·π(a|s) + ε/|A|.
+
+Continuous actions (a one-dimensional ``Box``, the helicopter's four controls): a
+Gaussian of width σ around Ψ(s) in R^k, a :class:`~agents.potential.VectorTreePotential`
+(one forest per action dimension: the paper's "four policy functions simultaneously,
+each for an input", section 4.3), with ε-greedy exploration uniform in the box,
+
+    π(a|s) = Π_k N(a_k; Ψ_k(s), σ²),                 β(a|s) = (1 - ε)·π(a|s) + ε/V.
+
+The learner picks the family from the env's action space when ``learn`` starts
+(:class:`~agents.policies.GibbsFamily` or :class:`~agents.policies.GaussianFamily`).
+
+Sampling (Algorithm 1 line 4), ``sampling``: ``"gibbs"`` draws from β; ``"greedy"`` is
+the authors' sampler. Over discrete actions it takes argmax Ψ (ties uniform, so
+uniformly random while Ψ is constant) and stores π of the action taken
+(:class:`~agents.policies.GibbsFamily`). Over continuous actions the authors' code drew
+the Gaussian a_k = Ψ_k(s) + σ·N(0, 1) once Ψ had a tree and a uniform action in the box
+before that, while Ψ was constant: ``"greedy"`` does the same (the uniform draws are
+those of the Gaussian family with ε = 1), and ``"gibbs"`` draws the Gaussian from the
+first iteration. ``act(deterministic=True)`` takes argmax_a Ψ(s, a), or Ψ(s) clipped
+to the box. Ψ is saved as its merged LightGBM model(s), so a loaded learner gives
+bit-identical probabilities.
+"""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar
+
+import numpy as np
+from gymnasium import spaces
+
+from agents.base import BatchLearner
+from agents.policies import GaussianFamily, GibbsFamily, PolicyFamily, is_bounded_vector_box
+from agents.potential import TreePotential, VectorTreePotential
+
+
+class TreePolicyLearner(BatchLearner):
+    """A batch learner whose policy is a family over a LightGBM tree potential.
+
+    Subclasses set ``initial_potential`` (Ψ0 of the discrete potential; the continuous
+    one starts from Ψ0 = 0, the Gaussian centred in the middle of a symmetric box) and
+    have the attributes ``epsilon``, ``sampling``, ``width``, ``tree_depth``,
+    ``min_leaf_fraction``, ``prune_fraction`` and ``num_threads``; they implement
+    ``_update`` (fitting through :meth:`_fit_tree`) and may extend ``_start``.
+    """
+
+    initial_potential: ClassVar[float]
+    epsilon: float
+    sampling: str
+    width: float
+    tree_depth: int
+    min_leaf_fraction: float
+    prune_fraction: float
+    num_threads: int
+    family: PolicyFamily
+    potential: TreePotential | VectorTreePotential | None = None
+
+    @property
+    def continuous(self) -> bool:
+        """Whether the policy is over a continuous (``Box``) action space."""
+        return isinstance(self.potential, VectorTreePotential)
+
+    def _tree_settings(self) -> dict[str, Any]:
+        return {
+            "max_depth": self.tree_depth,
+            "min_leaf_fraction": self.min_leaf_fraction,
+            "num_threads": self.num_threads,
+            "prune_fraction": self.prune_fraction,
+        }
+
+    def _discrete_policy(self, n_actions: int) -> None:
+        self.potential = TreePotential(
+            n_actions, initial_value=self.initial_potential, **self._tree_settings()
+        )
+        self.family = GibbsFamily(self.epsilon, self.sampling)
+
+    def _continuous_policy(self, low: np.ndarray, high: np.ndarray) -> None:
+        self.potential = VectorTreePotential(len(low), initial_value=0.0, **self._tree_settings())
+        self.family = GaussianFamily(self.width, low, high, self.epsilon)
+
+    def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:
+        space = env.single_action_space
+        if isinstance(space, spaces.Discrete) and space.start == 0:
+            self._discrete_policy(int(space.n))
+        elif is_bounded_vector_box(space):
+            self._continuous_policy(space.low.astype(np.float64), space.high.astype(np.float64))
+        else:
+            raise ValueError(
+                f"invalid env action space {space}: expected Discrete(n) or a bounded "
+                "one-dimensional Box"
+            )
+
+    def _sampling_family(self) -> PolicyFamily:
+        """The family line 4 samples with: uniform in the box before the first tree under
+        the authors' continuous sampler (module docstring), else the policy's."""
+        if self.continuous and self.sampling == "greedy" and self.potential.n_trees == 0:
+            return GaussianFamily(self.width, self.family.low, self.family.high, epsilon=1.0)
+        return self.family
+
+    def _fit_tree(
+        self,
+        states: np.ndarray,
+        actions: np.ndarray,
+        labels: np.ndarray,
+        step_size: float,
+        seed: int,
+    ) -> None:
+        """Fit h_t to the labels, one per example (discrete) or per example and action
+        dimension (continuous), and add η_t·h_t to Ψ."""
+        if self.continuous:
+            self.potential.fit_tree(states, labels, step_size=step_size, seed=seed)
+        else:
+            self.potential.fit_tree(states, actions, labels, step_size=step_size, seed=seed)
+
+    def _preferences(self, states: np.ndarray) -> np.ndarray:
+        return self._trained(self.potential).values(states)
+
+    def _state(self) -> dict[str, Any]:
+        potential = self._trained(self.potential)
+        if self.continuous:
+            return {
+                "action_low": self.family.low.tolist(),
+                "action_high": self.family.high.tolist(),
+                "models": potential.model_strings(),
+            }
+        return {"n_actions": potential.n_actions, "model": potential.model_string()}
+
+    def _restore(self, state: dict[str, Any]) -> None:
+        if "models" in state:
+            self._continuous_policy(
+                np.array(state["action_low"], dtype=np.float64),
+                np.array(state["action_high"], dtype=np.float64),
+            )
+            self.potential.load_model_strings(state["models"])
+        else:
+            self._discrete_policy(int(state["n_actions"]))
+            self.potential.load_model_string(state["model"])
