@@ -1,4 +1,6 @@
-"""Helicopter Hover: env steps per second of the single env and of the native vector env.
+"""Helicopter Hover: env speed, and the learners' hovering curves next to the hover controller.
+
+Part 1 (always), speed.
 
 The single env via ``gym.make`` (wrappers included) and unwrapped, and the vector env at
 batch 1, 50 and 1000, under the hover controller (``agents.reference``, every episode
@@ -13,19 +15,38 @@ batched and 30 times the single env's per-row rate at batch 50. Each figure is t
 of ``--repeats`` timings, the variants taking turns, after an untimed warm-up (the numba
 kernels compile, or load from numba's cache, at their first call).
 
+Part 2 (``--curves``), learning: each learner configuration of :data:`LEARNERS`
+(PolicyBoost's three named configurations, NPPG, REINFORCE and Sarsa(λ) tuned for the
+helicopter; LSPI is not run, the memory it would need is printed), m = 50, paper
+protocol, for ``--seeds`` seeds: the mean hovering steps of the sampled trajectories per
+iteration, up to ``--iterations`` or until the run has used
+``--minutes`` of wall time (the issue's "100 iterations or what fits in 30 minutes"),
+and the wall time; next to the hover controller's mean over 20 episodes, run in the same
+process. Runs go to ``--workers`` processes; each finished run is a line of the JSONL file
+``--out``, and runs already there are not run again, so a killed run resumes.
+
     python benchmarks/helicopter.py [--seconds 1.0] [--repeats 3]
+    python benchmarks/helicopter.py --curves [--seeds 3] [--iterations 100] [--minutes 30]
+        [--workers 2] [--out helicopter_curves.jsonl]
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import json
+import os
 import time
 from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor, as_completed
 
 import gymnasium as gym
 import numpy as np
 
+import agents
 import pb_envs
+from agents.episodes import run_episodes
+from agents.lspi import MAX_SYSTEM_SIZE
 from agents.reference import HelicopterHoverPolicy
 from pb_envs.helicopter import HORIZON
 
@@ -131,12 +152,125 @@ def throughput_table(seconds: float, repeats: int) -> None:
     print("\n" + "\n".join(verdicts))
 
 
+LEARNERS = {  # label: (learner, named configuration)
+    "policyboost default": ("policyboost", "default"),
+    "policyboost authors": ("policyboost", "authors"),
+    "policyboost paper": ("policyboost", "paper"),
+    "nppg tuned": ("nppg", "tuned"),
+    "reinforce tuned": ("reinforce", "tuned"),
+    "sarsa tuned": ("sarsa", "tuned"),
+}
+CURVE = (1, 5, 10, 15, 20, 30, 50, 75, 100, 150, 200, 300)
+
+
+class _OutOfTime(Exception):
+    """Raised by the callback of a run whose wall-time budget is spent."""
+
+
+def learning_run(label: str, seed: int, iterations: int, minutes: float) -> dict:
+    """One learner configuration for one seed: its curve, the iterations run, wall time."""
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    name, config = LEARNERS[label]
+    learner = agents.make(name, config=config, env_id=ENV_ID)
+    curve: list[float] = []
+
+    def record(entry, _learner):
+        curve.append(entry.mean_metric)
+        if entry.wall_time > 60 * minutes:
+            raise _OutOfTime
+
+    clock = time.perf_counter()
+    with contextlib.suppress(_OutOfTime):
+        learner.learn(ENV_ID, iterations, seed, callback=record)
+    return {"label": label, "seed": seed, "seconds": time.perf_counter() - clock,
+            "curve": curve}
+
+
+def controller_steps(episodes: int = 20) -> float:
+    """The hover controller's mean hovering steps over ``episodes`` noisy episodes."""
+    env = gym.make_vec(ENV_ID, num_envs=episodes, autoreset_mode="disabled")
+    controller = HelicopterHoverPolicy(env)
+    trajectories = run_episodes(
+        env, lambda states, rows: (controller.act(states), None, None), episodes, seed=SEED
+    )
+    return float(np.mean([t.headline for t in trajectories]))
+
+
+def lspi_memory(n_actions: int = 9) -> list[str]:
+    """What LSPI would need on the helicopter (the paper left it out: "requires too large
+    memory"): its LSTDQ matrix A over (order + 1)^12 Fourier features × ``n_actions``."""
+    lines = []
+    for order in (1, 2, 3):
+        size = (order + 1) ** 12 * n_actions
+        lines.append(
+            f"  order {order}: {size:,} × {size:,} float64 = {8 * size**2 / 2**30:,.1f} GiB "
+            f"({'within' if size <= MAX_SYSTEM_SIZE else 'over'} LSPI's limit of "
+            f"{MAX_SYSTEM_SIZE:,})"
+        )
+    return lines
+
+
+def curves_table(seeds: int, iterations: int, minutes: float, workers: int, out: str) -> None:
+    """Part 2 of the module docstring: run what ``out`` lacks, then print the table."""
+    done = []
+    if os.path.exists(out):
+        with open(out) as lines:
+            done = [json.loads(line) for line in lines if line.strip()]
+    have = {(r["label"], r["seed"]) for r in done}
+    todo = [
+        (label, seed) for label in LEARNERS for seed in range(seeds) if (label, seed) not in have
+    ]
+    with ProcessPoolExecutor(workers) as pool:
+        futures = [
+            pool.submit(learning_run, label, seed, iterations, minutes) for label, seed in todo
+        ]
+        for future in as_completed(futures):
+            result = future.result()
+            done.append(result)
+            with open(out, "a") as lines:
+                lines.write(json.dumps(result) + "\n")
+            print(f"done: {result['label']} seed {result['seed']} "
+                  f"({len(result['curve'])} iterations, {result['seconds']:.0f} s)", flush=True)
+    points = [i for i in CURVE if i <= iterations]
+    print(f"\nmean hovering steps of the sampled trajectories, median over seeds (m = 50; "
+          f"the hover controller: {controller_steps():.0f})")
+    print(f"{'learner':<22}" + "".join(f"{'it ' + str(i):>9}" for i in points)
+          + f"{'s/run':>8}{'best':>8}")
+    for label in LEARNERS:
+        runs = [r for r in done if r["label"] == label and r["seed"] < seeds]
+        if not runs:
+            continue
+        cells = []
+        for i in points:
+            values = [r["curve"][i - 1] for r in runs if len(r["curve"]) >= i]
+            cells.append(f"{np.median(values):9.0f}" if len(values) == len(runs) else f"{'-':>9}")
+        seconds = np.median([r["seconds"] for r in runs])
+        best = np.median([max(r["curve"]) for r in runs])
+        print(f"{label:<22}" + "".join(cells) + f"{seconds:8.0f}{best:8.0f}")
+    print("\nLSPI (not run) would need, over the nine actions of Sarsa(λ)'s action set:")
+    print("\n".join(lspi_memory()))
+    print("\nper seed, at the last iteration run (iterations in brackets):")
+    for label in LEARNERS:
+        runs = sorted((r for r in done if r["label"] == label), key=lambda r: r["seed"])
+        print(f"  {label:<22}" + "  ".join(
+            f"{r['curve'][-1]:.0f} ({len(r['curve'])})" for r in runs))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=1.0, help="rough length of one timing")
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--curves", action="store_true", help="run part 2, the learners")
+    parser.add_argument("--seeds", type=int, default=3)
+    parser.add_argument("--iterations", type=int, default=100)
+    parser.add_argument("--minutes", type=float, default=30.0, help="wall-time budget per run")
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--out", default="helicopter_curves.jsonl")
     args = parser.parse_args()
-    throughput_table(args.seconds, args.repeats)
+    if args.curves:
+        curves_table(args.seeds, args.iterations, args.minutes, args.workers, args.out)
+    else:
+        throughput_table(args.seconds, args.repeats)
 
 
 if __name__ == "__main__":
