@@ -98,8 +98,11 @@ uniform in the box, as the authors' code drew them before the first tree
 
 Trajectories given as ``demonstrations`` enter Pool_best at initialisation and leave it
 only when strictly beaten. They are data, not hyperparameters: :meth:`save` does not
-store them. A demonstration's ``behaviour_probs`` are its recorded action
-probabilities (1 for a human's choice).
+store them. In the ranking objective each step's p_t is the probability the sampler
+stored; a demonstration was not sampled by the learner, and a person's recorded
+probability is 1, which would zero its labels (the factor p_t(1 - p_t)), so a
+demonstration's p_t is π(a_t|s_t) under the current policy, what the authors' greedy
+sampler would store for that action now. Eq. 6 reads no stored probability.
 """
 
 from __future__ import annotations
@@ -188,6 +191,7 @@ class _Sample:
     trajectory: Trajectory
     preferences: np.ndarray | None
     n_trees: int
+    demonstration: bool = False
 
 
 class PolicyBoost(TreePolicyLearner):
@@ -292,7 +296,7 @@ class PolicyBoost(TreePolicyLearner):
         # Line 1: empty pools (the demonstrations go into Pool_best, section 3.5).
         self._best = BestPool(self.pool_best, score=lambda s: s.trajectory.trajectory_reward)
         self._uniform = ReservoirPool(self.pool_uniform, pool_rng)
-        self._best.update(_Sample(d, None, 0) for d in self.demonstrations)
+        self._best.update(_Sample(d, None, 0, demonstration=True) for d in self.demonstrations)
         self._label_unit = 0.0  # the largest |label| so far (label_scaling="running_max")
         # Line 2: Ψ0(s, a) = 1.
         super()._start(env, rngs)
@@ -342,10 +346,15 @@ class PolicyBoost(TreePolicyLearner):
         # The ranking objective over continuous actions takes every log p^π(τ_i) as 0,
         # as the authors' code did (module docstring).
         constant_paths = self.continuous and self.objective == "ranking"
-        log_p, log_gradients = [], []
+        log_p, log_gradients, stored = [], [], []
         for sample in training:
             preferences = self._current_preferences(sample)
             actions = sample.trajectory.actions
+            stored.append(
+                self.family.policy_probabilities(preferences, actions)
+                if sample.demonstration and not self.continuous
+                else sample.trajectory.behaviour_probs
+            )
             if not constant_paths:
                 log_p.append(self.family.log_behaviour(preferences, actions).sum())
             if self.objective == "centralised" or self.continuous:
@@ -356,8 +365,7 @@ class PolicyBoost(TreePolicyLearner):
             labels = centralised_labels(rewards, np.array(log_p), log_gradients, self.baseline)
         else:
             labels = ranking_labels(
-                rewards, np.array(log_p),
-                [s.trajectory.behaviour_probs for s in training],
+                rewards, np.array(log_p), stored,
                 [s.trajectory.rewards for s in training],
                 log_gradients if self.continuous else None,
             )

@@ -42,6 +42,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 
 import gymnasium as gym
 import numpy as np
+from gymnasium.vector import AutoresetMode
 
 import agents
 import pb_envs
@@ -188,7 +189,7 @@ def learning_run(label: str, seed: int, iterations: int, minutes: float) -> dict
 
 def controller_steps(episodes: int = 20) -> float:
     """The hover controller's mean hovering steps over ``episodes`` noisy episodes."""
-    env = gym.make_vec(ENV_ID, num_envs=episodes, autoreset_mode="disabled")
+    env = gym.make_vec(ENV_ID, num_envs=episodes, autoreset_mode=AutoresetMode.DISABLED)
     controller = HelicopterHoverPolicy(env)
     trajectories = run_episodes(
         env, lambda states, rows: (controller.act(states), None, None), episodes, seed=SEED

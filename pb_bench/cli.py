@@ -9,6 +9,7 @@ import gymnasium as gym
 import numpy as np
 
 import pb_envs
+from demos import record as demos_record
 from pb_bench.controllers import all_controller_names
 from pb_bench.rollout import rollout
 
@@ -72,6 +73,13 @@ def cmd_rollout(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_record(args: argparse.Namespace) -> int:
+    status = demos_record.run_from_args(args, "pb-bench record")
+    if status:
+        sys.exit(status)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="pb-bench", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True)
@@ -84,6 +92,12 @@ def build_parser() -> argparse.ArgumentParser:
     rollout_parser.add_argument("--seed", type=_seed, default=0)
     rollout_parser.add_argument("--num-envs", type=_positive_int, default=50)
     rollout_parser.set_defaults(run=cmd_rollout)
+    record_parser = commands.add_parser(
+        "record", help="record your own demonstrations in a pygame window (demos.record)",
+        description=demos_record.__doc__, formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    demos_record.add_arguments(record_parser)
+    record_parser.set_defaults(run=cmd_record)
     return parser
 
 

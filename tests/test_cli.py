@@ -37,6 +37,9 @@ def test_rollout_prints_mean_and_std(capsys):
         (["rollout", "MountainCar-PB-v0", "--policy", "optimal"], ["'optimal'", "random"]),
         (["rollout", "MountainCar-PB-v0", "--episodes", "0"], ["'0'", ">= 1"]),
         (["rollout", "MountainCar-PB-v0", "--seed", "x"], ["'x'", "expected an int"]),
+        (["record", "Pong-v5", "--out", "x.npz"], ["'Pong-v5'", "PacMan-PB-v0"]),
+        (["record", "PacMan-PB-v0"], ["--out"]),
+        (["record", "PacMan-PB-v0", "--out", "x.npz", "--fps", "0"], ["invalid fps 0"]),
     ],
 )
 def test_bad_arguments_are_clear_errors(capsys, args, expected):

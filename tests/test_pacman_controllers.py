@@ -1,5 +1,7 @@
 """The reference Ms. Pac-Man controllers, and the engine's scores against the simulator's."""
 
+import re
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -46,6 +48,88 @@ def test_starter_flees_a_close_ghost_and_chases_an_edible_one():
     assert moves[0] == RIGHT  # flee the ghost: away from it along row 1
     assert moves[1] == LEFT  # chase the edible one
     assert moves[2] == GreedyPillController(env).moves(s.take([2]))[0]
+
+
+def only_pill_at(s: GameState, x: int, y: int) -> None:
+    s.pills[:, :-1] = False
+    s.pills[:, maze().pill_at[node(x, y)]] = True
+    s.pills_left[:] = 1
+
+
+def out_of_lair(s: GameState, row: int, ghost: int, at: int, edible: int = 0) -> None:
+    s.ghosts[row, ghost], s.lair[row, ghost], s.edible[row, ghost] = at, 0, edible
+
+
+@pytest.mark.parametrize("chase_distance", [None, 10**6])
+def test_starter_with_no_edible_ghost_goes_for_pills(chase_distance):
+    """Her only pill is to the LEFT; a non-edible ghost far away in the bottom right is
+    never chased, whatever the chase limit (the old ``FAR`` sentinel made a limit above
+    it chase ghost 0), and an "edible" ghost still in the lair is not chased either."""
+    s = GameState(3)
+    s.pacman[:] = node(20, 4)
+    only_pill_at(s, 4, 4)
+    out_of_lair(s, 1, 0, node(100, 116))
+    out_of_lair(s, 2, 0, node(100, 116))
+    s.edible[2, 1] = 150  # Pinky edible but in the lair: rule 2 needs a ghost outside
+    env = PacManVectorEnv(3)
+    moves = StarterController(env, chase_distance=chase_distance).moves(s)
+    np.testing.assert_array_equal(moves, [LEFT, LEFT, LEFT])
+    np.testing.assert_array_equal(moves, GreedyPillController(env).moves(s))
+
+
+def test_starter_flees_the_first_close_ghost_in_order_not_the_nearest():
+    """Blinky 16 units away round the corner to her right, Pinky 8 to her left, both
+    closer than 20: she flees Blinky (first in the order Blinky, Pinky, Inky, Sue), so
+    she goes LEFT; with Blinky edible she flees Pinky and goes RIGHT; with both exactly
+    20 away (not closer than 20) she goes for her pill, LEFT."""
+    m = maze()
+    s = GameState(3)
+    here = node(20, 4)
+    s.pacman[:] = here
+    only_pill_at(s, 4, 4)
+    for row in range(2):
+        out_of_lair(s, row, 0, node(24, 16), edible=100 if row == 1 else 0)
+        out_of_lair(s, row, 1, node(12, 4))
+    out_of_lair(s, 2, 0, node(24, 20))
+    out_of_lair(s, 2, 1, node(4, 8))
+    assert (m.distance[here, node(12, 4)], m.distance[here, node(24, 16)]) == (8, 16)
+    assert m.distance[here, node(24, 20)] == m.distance[here, node(4, 8)] == 20
+    moves = StarterController(PacManVectorEnv(3)).moves(s)
+    np.testing.assert_array_equal(moves, [LEFT, RIGHT, LEFT])
+
+
+def test_starter_chases_an_edible_ghost_at_any_distance_unless_limited():
+    m = maze()
+    s = GameState(2)
+    s.pacman[:] = node(20, 4)
+    only_pill_at(s, 4, 4)
+    ghost = node(100, 116)
+    out_of_lair(s, 0, 0, ghost, edible=150)
+    out_of_lair(s, 1, 0, ghost, edible=150)
+    far = int(m.distance[node(20, 4), ghost])
+    assert far > 60
+    env = PacManVectorEnv(2)
+    move = StarterController(env).moves(s)[0]
+    # The first move of a shortest path to the ghost (not the pill's LEFT).
+    assert m.distance[m.neighbour[node(20, 4), move], ghost] == far - 1 and move != LEFT
+    limited = StarterController(env, chase_distance=far).moves(s)
+    np.testing.assert_array_equal(limited, [LEFT, LEFT])  # not closer than the limit
+    assert StarterController(env, chase_distance=far + 1).moves(s)[0] == move
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"chase_distance": 0}, "invalid chase_distance 0: expected an int >= 1"),
+        ({"chase_distance": 2.5}, "invalid chase_distance 2.5"),
+        ({"chase_distance": True}, "invalid chase_distance True"),
+        ({"flee_distance": -3}, "invalid flee_distance -3"),
+        ({"flee_distance": None}, "invalid flee_distance None"),
+    ],
+)
+def test_starter_options_are_validated(kwargs, message):
+    with pytest.raises(ValueError, match=f"^{re.escape(message)}"):
+        StarterController(PacManVectorEnv(1), **kwargs)
 
 
 def test_random_controllers_are_seeded_and_legal():

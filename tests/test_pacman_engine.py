@@ -200,18 +200,23 @@ def test_ghosts_never_reverse_on_their_own_and_follow_corners():
     assert s.ghosts[0, 0] == node(4, 5) and s.ghost_dirs[0, 0] == DOWN
 
 
-def test_lair_timers_release_ghosts_in_order():
-    s = GameState(1)
+def release_ticks(s: GameState, ticks: int = 100) -> dict[int, int]:
+    """Run ``ticks`` NEUTRAL ticks without a lost life; the tick (1, 2, ...) on which each
+    ghost is first out of the lair, always on the exit node."""
     released = {}
-    for t in range(1, 101):
+    for t in range(1, ticks + 1):
         _, lost = tick(s, NEUTRAL)
         assert not lost
         for ghost in range(4):
             if ghost not in released and s.ghosts[0, ghost] != maze().lair:
                 released[ghost] = t
                 assert s.ghosts[0, ghost] == maze().ghost_exit
+    return released
+
+
+def test_lair_timers_release_ghosts_in_order():
     # Blinky first leaves after 40 ticks, then 60, 80, 100.
-    assert released == dict(enumerate(INITIAL_LAIR_TIMES))
+    assert release_ticks(GameState(1)) == dict(enumerate(INITIAL_LAIR_TIMES))
 
 
 def test_eaten_ghost_returns_after_40_ticks():
@@ -238,11 +243,26 @@ def test_lost_life_resets_positions_not_pills_or_clock():
     assert lost and s.lives[0] == 2 and not s.game_over[0]
     assert s.pacman[0] == m.pacman_start and s.pacman_dir[0] == LEFT
     assert (s.ghosts[0] == m.lair).all() and (s.ghost_dirs[0] == NEUTRAL).all()
-    # Lair times are the initial ones: this tick's timer decrements are skipped.
-    assert tuple(s.lair[0]) == INITIAL_LAIR_TIMES and (s.edible[0] == 0).all()
+    # Spec step 4: the lair timers restart from the initial lair times and still count
+    # down on this tick; the edible countdown is skipped (and every ghost is inedible).
+    assert tuple(s.lair[0]) == tuple(t - 1 for t in INITIAL_LAIR_TIMES)
+    assert (s.edible[0] == 0).all()
     assert s.multiplier[0] == 1
     assert s.pills_left[0] == 222 and not s.pills[0, pill_index(40, 116)]
     assert s.level_tick[0] == 124
+
+
+def test_after_a_death_the_ghosts_leave_the_lair_on_the_spec_s_ticks():
+    """The replay consequence of spec step 4. On the death tick D the lair timers are set
+    to 40, 60, 80, 100 and count down once (to 39, ...); each later tick counts down once
+    more, and a ghost whose timer reaches 0 on tick D + k is on the exit node at the end
+    of that tick: 40 - 1 - k = 0, so k = 39, 59, 79, 99 (one tick earlier than from the
+    start of a game, whose first tick counts 40 down to 39: released on ticks 40...100)."""
+    s = game(pacman=node(7, 4), pacman_dir=RIGHT, level_tick=500)
+    place_ghost(s, 0, node(11, 4), LEFT)
+    _, lost = tick(s)
+    assert lost
+    assert release_ticks(s) == {ghost: t - 1 for ghost, t in enumerate(INITIAL_LAIR_TIMES)}
 
 
 def test_collision_order_eats_edible_ghosts_before_a_killer():

@@ -22,7 +22,10 @@ def rollout(env, seed, actions):
     trace = [(obs, info["score"])]
     for action in actions:
         obs, reward, terminated, truncated, info = env.step(int(action))
-        trace.append((obs, reward, terminated, truncated, info["score"], info["level_tick"]))
+        trace.append(
+            (obs, reward, terminated, truncated, info["score"], info["level_tick"],
+             info["life_lost"])
+        )
         if terminated or truncated:
             obs, info = env.reset()
             trace.append((obs, info["score"]))
@@ -145,9 +148,31 @@ def test_replay_from_seed_and_actions_is_exact():
     first = rollout(PacManEnv(), 11, actions)
     assert_traces_equal(first, rollout(PacManEnv(), 11, actions))
     other = rollout(PacManEnv(), 12, actions)
+    assert sum(t[6] for t in first if len(t) > 2) >= 2, "the replay loses lives on the way"
     assert any(not np.array_equal(a[0], b[0]) for a, b in zip(first, other, strict=False)), (
         "another seed moves the ghosts differently"
     )
+
+
+def test_a_replay_after_a_death_releases_blinky_39_ticks_after_the_death_tick():
+    """Spec step 4: the lair timers count down on the death tick too, so a replay from
+    (seed, actions) has Blinky on the exit node on level tick D + 39 after a death on
+    level tick D (D + 40 would be the engine that skipped the countdown)."""
+    env = PacManEnv()
+    env.reset(seed=5)
+    moves = np.random.default_rng(5).integers(0, 5, size=LEVEL_TICKS)
+    lives, death_tick, released_tick = 3, None, None
+    for move in moves:
+        _, _, terminated, truncated, info = env.step(int(move))
+        assert info["life_lost"] == (death_tick is None and info["lives"] < lives)
+        if info["life_lost"]:
+            death_tick = info["level_tick"]
+        elif death_tick is not None and env.game.ghosts[0, 0] != maze().lair:
+            released_tick = info["level_tick"]
+            break
+        assert not (terminated or truncated)
+    assert death_tick is not None and released_tick == death_tick + 39
+    assert env.game.ghosts[0, 0] == maze().ghost_exit
 
 
 @pytest.mark.parametrize("decision", ["tick", "junction"])
@@ -168,6 +193,7 @@ def test_vector_env_with_one_row_equals_the_single_env(decision):
                 bool(truncated[0]),
                 int(info["score"][0]),
                 int(info["level_tick"][0]),
+                bool(info["life_lost"][0]),
             )
         )
         if terminated[0] or truncated[0]:
@@ -302,7 +328,7 @@ def test_episodes_are_scored_by_the_game_score():
 
 
 def test_a_cleared_level_reaches_the_goal_and_a_game_over_does_not():
-    """The greedy pill eater clears the level of seed 0 (1,199 steps, 2,400 points)."""
+    """The greedy pill eater clears the level of seed 0 (1,240 steps, 2,400 points)."""
     env = gym.make("PacMan-PB-v0")
     greedy = GreedyPillController(env)
     obs, _ = env.reset(seed=0)
@@ -312,7 +338,7 @@ def test_a_cleared_level_reaches_the_goal_and_a_game_over_does_not():
         obs, _, terminated, truncated, info = env.step(int(greedy.act(obs[None])[0]))
         reached.append(info["goal_reached"])
     assert terminated and not truncated and info["pills_left"] == 0 and info["score"] == 2400
-    assert len(reached) == 1199 and reached[-1] is True and not any(reached[:-1])
+    assert len(reached) == 1240 and reached[-1] is True and not any(reached[:-1])
     assert all(type(flag) is bool for flag in reached)
     m = maze()
     env.reset(seed=0)
@@ -325,10 +351,10 @@ def test_a_cleared_level_reaches_the_goal_and_a_game_over_does_not():
 
 
 def test_vector_goal_reached_marks_the_rows_that_cleared_the_level():
-    """Eight greedy games of seed 0: row 0 ends in a game over, the others clear."""
+    """Eight greedy games of seed 1: row 0 ends in a game over, the others clear."""
     vector = gym.make_vec("PacMan-PB-v0", num_envs=8, autoreset_mode="Disabled")
     greedy = GreedyPillController(vector)
-    obs, _ = vector.reset(seed=0)
+    obs, _ = vector.reset(seed=1)
     ended, reached = np.zeros(8, dtype=bool), np.zeros(8, dtype=bool)
     while not ended.all():
         obs, _, terminated, truncated, info = vector.step(greedy.act(obs))

@@ -301,6 +301,28 @@ def test_demonstrations_enter_pool_best_and_shape_the_first_tree():
     assert np.all(probs[:, 0] > 0.5)
 
 
+def test_a_demonstration_trains_with_the_current_policy_probabilities():
+    """A person's recorded probability is 1; under the ranking objective it would zero the
+    demonstration's labels (p_t(1 - p_t)), so a demonstration's p_t is π(a_t|s_t) now."""
+    from agents.policyboost import _Sample
+
+    learner = PolicyBoost()
+    learner._discrete_policy(2)
+    learner._label_unit = 0.0
+    demo, sampled = _pooled(0.0, [0, 0], True), _pooled(-1.0, [1, 1, 0], False)
+    human = Trajectory(
+        demo.trajectory.states, demo.trajectory.actions, np.ones(2), demo.trajectory.rewards,
+        terminated=True, truncated=False, goal_reached=True, horizon=10,
+    )
+    as_demo = learner._labels([_Sample(human, None, 0, demonstration=True), sampled])
+    # Ψ0 is uniform, so π = 0.5: the same labels as a sampled trajectory that stored 0.5.
+    as_sample = learner._labels([demo, sampled])
+    assert np.abs(as_demo[:2]).min() > 0
+    assert np.array_equal(as_demo, as_sample)
+    as_sampled_human = learner._labels([_Sample(human, None, 0), sampled])
+    assert np.all(as_sampled_human[:2] == 0)
+
+
 @pytest.mark.parametrize(
     ("params", "message"),
     [

@@ -27,11 +27,11 @@ The controllers, by their names in :data:`CONTROLLERS`:
   power pill, ghosts ignored (the simulator's ``NearestPillPacMan``: about 2,750
   points, level cleared about 85% of the time). Ties go to the pill listed first and to
   the first move in the order UP, RIGHT, DOWN, LEFT, as in the simulator.
-- ``"starter"``, :class:`StarterController`: the rule-based starter player after the
-  simulator's ``StarterPacMan``: if a non-edible ghost outside the lair is closer than
-  ``flee_distance`` (20), take the move that maximises the distance to the nearest
-  such ghost; else, if an edible ghost is within ``chase_distance`` (the simulator has
-  no limit; default 60), move towards the nearest one; else go to the nearest pill.
+- ``"starter"``, :class:`StarterController`: the simulator's rule-based
+  ``StarterPacMan`` (spec, "The simulator's rule-based starter player"): flee the first
+  ghost in the order Blinky, Pinky, Inky, Sue that is non-edible, out of the lair and
+  closer than 20; else, if some ghost out of the lair is edible, chase the nearest
+  edible one at any distance; else go to the nearest pill or power pill.
 
 :func:`play_games` plays a batch of first-level games to their ends with a controller
 (the reference-score benchmark and tests use it).
@@ -40,10 +40,12 @@ The controllers, by their names in :data:`CONTROLLERS`:
 from __future__ import annotations
 
 import abc
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
+from pb_core.checks import check_positive_int
 from pb_envs.pacman.ghosts import GhostController, random_ghosts
 from pb_envs.pacman.maze import FAR, maze
 from pb_envs.pacman.play import play
@@ -136,50 +138,89 @@ class GreedyPillController(PacManController):
 
 
 class StarterController(PacManController):
-    """Flee a close non-edible ghost, else chase a close edible ghost, else eat pills."""
+    """The simulator's ``StarterPacMan``, rule by rule (``shared/specs/pacman.md``):
+
+    1. if a ghost is non-edible, out of the lair and at path distance < ``flee_distance``
+       (20), take the move away from it: the first such ghost in the fixed order Blinky,
+       Pinky, Inky, Sue, not the nearest one;
+    2. else, if any ghost out of the lair is edible, take the move towards the nearest
+       edible one, at any distance;
+    3. else the move towards the nearest pill or power pill (as :class:`GreedyPillController`).
+
+    "Away" is the move whose next node is farthest from the ghost, "towards" the first
+    move of a shortest path; ties go to the first move in the order UP, RIGHT, DOWN,
+    LEFT, and among equally near targets to the first ghost, or the pill listed first.
+
+    ``chase_distance`` (an option, not the simulator's rule; None, the default, is no
+    limit): rule 2 applies only when the nearest edible ghost is closer than this.
+    Only edible ghosts out of the lair are ever compared with it, so no value can make
+    her chase a ghost that is not edible.
+    """
 
     def __init__(
-        self, env: Any, seed: Seed = None, flee_distance: int = 20, chase_distance: int = 60
+        self,
+        env: Any,
+        seed: Seed = None,
+        flee_distance: int = 20,
+        chase_distance: int | None = None,
     ):
         super().__init__(env)
-        self.flee_distance = flee_distance
-        self.chase_distance = chase_distance
+        self.flee_distance = check_positive_int("flee_distance", flee_distance)
+        self.chase_distance = (
+            None if chase_distance is None else check_positive_int("chase_distance", chase_distance)
+        )
 
     def moves(self, state: GameState) -> np.ndarray:
         m = maze()
+        rows = np.arange(len(state))
         distances = m.distance[state.pacman[:, None], state.ghosts].astype(np.int64)
         outside = state.lair == 0
-        edible = state.edible > 0
-        rows = np.arange(len(state))
-        threat = np.where(outside & ~edible, distances, FAR)
-        prey = np.where(outside & edible, distances, FAR)
-        nearest_threat, nearest_prey = threat.argmin(axis=1), prey.argmin(axis=1)
-        flee = threat[rows, nearest_threat] < self.flee_distance
-        chase = ~flee & (prey[rows, nearest_prey] < self.chase_distance)
+        edible = outside & (state.edible > 0)
+        threat = outside & ~edible & (distances < self.flee_distance)
+        flee = threat.any(axis=1)
+        prey = np.where(edible, distances, np.iinfo(np.int64).max)
+        nearest_prey = prey.argmin(axis=1)
+        chase = ~flee & edible.any(axis=1)
+        if self.chase_distance is not None:
+            chase &= prey[rows, nearest_prey] < self.chase_distance
         moves = _moves_towards(state, nearest_pill_node(state))
         if chase.any():
             chased = _moves_towards(state, state.ghosts[rows, nearest_prey])
             moves = np.where(chase, chased, moves)
         if flee.any():
-            fled = _moves_towards(state, state.ghosts[rows, nearest_threat], away=True)
+            first_threat = threat.argmax(axis=1)
+            fled = _moves_towards(state, state.ghosts[rows, first_threat], away=True)
             moves = np.where(flee, fled, moves)
         return moves
 
 
+TickObserver = Callable[[np.ndarray, GameState, GameState, np.ndarray, np.ndarray], None]
+"""``on_tick(rows, before, after, rewards, life_lost)``: the games ``rows`` (indices into
+the batch) before and after one tick, with the tick's rewards and lost lives."""
+
+
 def play_games(
-    controller, games: int, rng: np.random.Generator, ghosts: GhostController = random_ghosts
+    controller,
+    games: int,
+    rng: np.random.Generator,
+    ghosts: GhostController = random_ghosts,
+    on_tick: TickObserver | None = None,
 ) -> GameState:
     """``games`` first-level games to their ends (cleared, game over, or 4,000 ticks),
     played at once through the envs' step function; returns the final states.
 
     ``controller`` is anything with ``moves(state) -> moves``; the ghosts draw from
-    ``rng``.
+    ``rng``. ``on_tick``, if given, sees every tick of the running games (the score
+    breakdown of ``benchmarks/pacman_reference_scores.py`` counts events with it).
     """
     state = GameState(games)
     running = np.arange(games)
     while len(running):
         live = state.take(running)
-        play(live, controller.moves(live), rng, ghosts, "tick")
+        before = live.copy() if on_tick is not None else None
+        rewards, life_lost, _ = play(live, controller.moves(live), rng, ghosts, "tick")
+        if on_tick is not None:
+            on_tick(running, before, live, rewards, life_lost)
         state.put(running, live)
         running = running[~(live.terminated | live.truncated)]
     return state

@@ -175,12 +175,14 @@ def advance(
         else:
             life_lost = _no_lives_lost(n)
 
-    # 5. Timers, skipped in a game that lost a life this tick.
+    # 5. Timers. The edible countdown is skipped in a game that lost a life this tick;
+    # the lair timers count down in every game, in one that lost a life from the
+    # initial lair times just set (spec step 4, as the simulator does), so that after a
+    # death Blinky is on the exit node 39 ticks later.
     counting = s.edible > 0
-    in_lair = s.lair > 0
     if life_lost is not _no_lives_lost(n):
         counting &= ~life_lost[:, None]
-        in_lair &= ~life_lost[:, None]
+    in_lair = s.lair > 0
     s.edible -= counting
     s.lair -= in_lair
     leaving = in_lair & (s.lair == 0)

@@ -101,10 +101,13 @@ class PacManEnv(RendersGameZero, gym.Env[np.ndarray, np.int64]):
     and ``action_mask`` (int8, 5: the directions with a neighbour, NEUTRAL always 1).
     Every step adds ``goal_reached``, a bool: the level was cleared on this step (every
     pill eaten, even if her last life went on the same tick); True only on a
-    terminating step.
+    terminating step; and ``life_lost``, a bool: she lost a life on this step (which
+    ends a junction-mode step; ``lives`` alone cannot tell when the extra life came on
+    the same tick).
 
     ## Version history
-    - v0: first version, the simulator's rules of the spec.
+    - v0: first version, the simulator's rules of the spec (with step 4 as corrected:
+      the lair timers count down on the tick of a lost life too); ``info["life_lost"]``.
     """
 
     metadata: ClassVar[dict[str, Any]] = {
@@ -162,7 +165,7 @@ class PacManEnv(RendersGameZero, gym.Env[np.ndarray, np.int64]):
         if self._over:
             raise RuntimeError("the episode is over: call reset() before step()")
         s = self.game
-        rewards, _, ticks = play(
+        rewards, life_lost, ticks = play(
             s, np.array([action], dtype=np.int64), self.np_random, self.ghosts, self.decision
         )
         cleared = bool(s.pills_left[0] == 0)
@@ -173,6 +176,7 @@ class PacManEnv(RendersGameZero, gym.Env[np.ndarray, np.int64]):
             self.render()
         info = self._info(int(ticks[0]))
         info["goal_reached"] = cleared
+        info["life_lost"] = bool(life_lost[0])
         return self._observe(s)[0], float(rewards[0]), terminated, truncated, info
 
 
@@ -184,7 +188,8 @@ class PacManVectorEnv(VectorEnv):
     ``gymnasium.make_vec`` from the registration) also truncates a row after that many
     steps; the 4,000-tick level clock applies anyway. ``info`` holds the single env's
     keys as arrays, each with its ``_key`` mask (every row): on a step, ``goal_reached``
-    is True in the rows that cleared the level on that step. ``metadata`` carries the
+    is True in the rows that cleared the level on that step, ``life_lost`` in the rows
+    that lost a life on it (False in rows that did not play). ``metadata`` carries the
     single env's ``episode_scoring`` and the instance's ``autoreset_mode``.
 
     ## Autoreset
@@ -307,16 +312,19 @@ class PacManVectorEnv(VectorEnv):
         # DISABLED leaves them frozen; neither plays them.
         waiting = self.prev_done
         if not waiting.any():
-            rewards, _, ticks = play(self.game, actions, self.np_random, self.ghosts, self.decision)
+            rewards, life_lost, ticks = play(
+                self.game, actions, self.np_random, self.ghosts, self.decision
+            )
             if self._freezes:
                 self._observations = self._observe(self.game)
         else:
             rewards = np.zeros(self.num_envs, dtype=np.int64)
             ticks = np.zeros(self.num_envs, dtype=np.int64)
+            life_lost = np.zeros(self.num_envs, dtype=np.bool_)
             live = np.flatnonzero(~waiting)
             if len(live):
                 sub = self.game.take(live)
-                rewards[live], _, ticks[live] = play(
+                rewards[live], life_lost[live], ticks[live] = play(
                     sub, actions[live], self.np_random, self.ghosts, self.decision
                 )
                 self.game.put(live, sub)
@@ -337,7 +345,7 @@ class PacManVectorEnv(VectorEnv):
             rewards.astype(np.float64),
             terminated,
             truncated,
-            self._info(ticks, goal_reached=terminated & self.game.cleared),
+            self._info(ticks, goal_reached=terminated & self.game.cleared, life_lost=life_lost),
         )
 
     def render(self) -> list[np.ndarray] | None:

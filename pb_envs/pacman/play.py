@@ -23,8 +23,10 @@ DECISIONS = ("tick", "junction")
 """What one step is: one tick, or a run along the corridor to the next decision."""
 
 
-def _step_over(s: GameState, life_lost: np.ndarray) -> np.ndarray:
-    """Games whose junction-mode step is over: a decision point, or nothing left to run."""
+def ends_junction_step(s: GameState, life_lost: np.ndarray) -> np.ndarray:
+    """Games whose junction-mode step is over after a tick: she is on a decision point (a
+    junction, standing still, just lost a life) or the episode ended. Public, so that a
+    tick-by-tick recording can be cut into junction steps by this same test."""
     return (
         life_lost
         | s.terminated
@@ -54,7 +56,7 @@ def play(
     if decision == "tick":
         return rewards, life_lost, ticks
     t = tables()
-    running = np.flatnonzero(~_step_over(s, life_lost))
+    running = np.flatnonzero(~ends_junction_step(s, life_lost))
     while len(running):
         sub = s if len(running) == len(s) else s.take(running)
         corridor = t.options[sub.pacman, sub.pacman_dir, 0]
@@ -64,7 +66,7 @@ def play(
         rewards[running] += sub_rewards
         life_lost[running] |= sub_lost
         ticks[running] += 1
-        running = running[~_step_over(sub, sub_lost)]
+        running = running[~ends_junction_step(sub, sub_lost)]
     return rewards, life_lost, ticks
 
 
