@@ -100,7 +100,10 @@ def _require_floating_box(space: spaces.Box) -> None:
 
 
 def _cast_to(array: np.ndarray, space: spaces.Box) -> np.ndarray:
-    """``array`` in the space's dtype."""
+    """``array`` in the space's dtype (itself when it already is: no copy, no cast)."""
+    if array.dtype == space.dtype:
+        # np.errstate costs about as much as a batch step's whole transition.
+        return array
     # A float too large for the space's dtype becomes inf, which the finiteness check rejects.
     with np.errstate(over="ignore"):
         return array.astype(space.dtype, copy=False)
