@@ -10,7 +10,11 @@ import numpy as np
 
 import pb_envs
 from demos import record as demos_record
+from pb_bench import evaluate, leaderboard, train
 from pb_bench.controllers import all_controller_names
+from pb_bench.experiments import PROFILES
+from pb_bench.report_data import DEFAULT_OUT, DEFAULT_RESULTS
+from pb_bench.results import profile_dirs
 from pb_bench.rollout import rollout
 
 
@@ -80,6 +84,24 @@ def cmd_record(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_report(args: argparse.Namespace) -> int:
+    from pb_bench.report import write_report  # seaborn and matplotlib load only here
+
+    results_dir, out_dir = profile_dirs(args.profile)
+    results_dir = args.results or results_dir
+    try:
+        written = write_report(
+            results_dir, args.out or out_dir, profile=None if args.every_file else args.profile
+        )
+    except ValueError as error:
+        print(f"pb-bench report: error: {error}", file=sys.stderr)
+        sys.exit(2)
+    print(f"{written.result_files} result files of the {args.profile} profile from {results_dir}")
+    for path in (written.markdown, *written.figures):
+        print(f"wrote {path}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="pb-bench", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True)
@@ -98,6 +120,34 @@ def build_parser() -> argparse.ArgumentParser:
     )
     demos_record.add_arguments(record_parser)
     record_parser.set_defaults(run=cmd_record)
+    report_parser = commands.add_parser(
+        "report", help="the result files into LEADERBOARD.md and figures (pb_bench.report)",
+        description="Read the leaderboard's result files and write LEADERBOARD.md (the tables "
+        "and the paper's claims' verdicts) and figures/fig1.png ... fig7.png into --out.",
+    )
+    report_parser.add_argument("--profile", default="paper", choices=PROFILES,
+                               help="report this profile's current cells (default: paper)")
+    report_parser.add_argument("--every-file", action="store_true",
+                               help="read every result file in the directory, not only the "
+                               "profile's current cells")
+    report_parser.add_argument("--results",
+                               help="the result files' directory (default: the profile's, "
+                               f"{DEFAULT_RESULTS} for paper, leaderboard/<profile>/results)")
+    report_parser.add_argument("--out",
+                               help="where LEADERBOARD.md and figures/ go (default: "
+                               f"{DEFAULT_OUT}/ for paper, leaderboard/<profile>/)")
+    report_parser.set_defaults(run=cmd_report)
+    for name, module, summary in (
+        ("leaderboard", leaderboard, "run the figures' cells that have no result yet"),
+        ("train", train, "train a learner with a progress bar and save it"),
+        ("evaluate", evaluate, "score a saved learner or your own policy on the protocol"),
+    ):
+        command = commands.add_parser(
+            name, help=summary, description=module.__doc__,
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+        )
+        module.add_arguments(command)
+        command.set_defaults(run=lambda args, module=module: module.run_from_args(args))
     return parser
 
 

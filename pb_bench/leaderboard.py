@@ -1,0 +1,168 @@
+"""``pb-bench leaderboard``: run every cell of the paper's figures that has no result yet.
+
+The figures (:mod:`pb_bench.experiments`) are expanded into cells under a profile
+(``smoke``: tiny budgets, the whole pipeline in minutes; ``paper``: the paper's
+budgets). A cell whose result file exists and is valid (:mod:`pb_bench.results`: same
+hash, same config) is skipped; the others run on the executor
+(:mod:`pb_bench.executors`, local processes or Dask) and each result is written by this
+process, atomically, as soon as its cell finishes. So a killed run resumes where it
+stopped: the cells it finished are kept as they are, the one it was running is run
+again, and no partial file is ever read (the temporary files a killed run leaves are
+deleted when the next run starts). A progress bar shows the cells done out of the
+expansion's total and an ETA.
+
+One run at a time writes a results directory: the run holds an exclusive lock on
+``<results>/.leaderboard.lock`` (released by the system however the run ends).
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import fcntl
+import os
+import sys
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from tqdm import tqdm
+
+from pb_bench.cells import run_cell
+from pb_bench.executors import EXECUTORS, run_tasks
+from pb_bench.experiments import FIGURES, PROFILES, Cell, expand
+from pb_bench.results import (
+    DEFAULT_RESULTS_DIR,
+    config_hash,
+    existing_result,
+    profile_dirs,
+    remove_temporary_files,
+    write_result,
+)
+from pb_core.checks import check_choice, check_positive_int
+
+LOCK_NAME = ".leaderboard.lock"
+
+
+@dataclass(frozen=True)
+class RunSummary:
+    """What a run did: the cells it ran, skipped (already done) and that failed (with why)."""
+
+    ran: int
+    skipped: int
+    failed: list[tuple[Cell, str]]
+
+
+@contextlib.contextmanager
+def results_lock(results_dir: Path) -> Iterator[None]:
+    """Hold the results directory's lock, or the one-line error that another run holds it."""
+    results_dir.mkdir(parents=True, exist_ok=True)
+    with open(results_dir / LOCK_NAME, "a") as lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise ValueError(
+                f"invalid results directory {str(results_dir)!r}: another pb-bench leaderboard "
+                "run is writing it (one run at a time per directory)"
+            ) from None
+        try:
+            yield
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
+
+
+def cell_name(cell: Cell) -> str:
+    """``fig4/<hash> (label, env, protocol, seed)``, for messages."""
+    config = cell.config
+    variant = ", ".join(f"{k}={v}" for k, v in config["variant"].items())
+    return (
+        f"{config['figure']}/{config_hash(config)} ({config['label']}"
+        f"{', ' + variant if variant else ''}, {config['env_id']}, {config['protocol']} "
+        f"protocol, seed {config['seed']})"
+    )
+
+
+def run_leaderboard(
+    profile: str,
+    only: Sequence[str] | None = None,
+    workers: int = 1,
+    executor: str = "local",
+    scheduler: str | None = None,
+    results_dir: str | os.PathLike | None = None,
+    experiments_dir: str | os.PathLike | None = None,
+    progress: bool = True,
+) -> RunSummary:
+    """Run the cells of ``profile`` (the figures ``only``, default all) that have no result
+    under ``results_dir`` (None: the profile's, :func:`pb_bench.results.profile_dirs`)."""
+    check_choice("executor", executor, EXECUTORS)
+    check_positive_int("workers", workers)
+    cells = expand(profile, only, experiments_dir)
+    results_dir = Path(profile_dirs(profile)[0] if results_dir is None else results_dir)
+    with results_lock(results_dir):
+        remove_temporary_files(results_dir)
+        pending: dict[str, Cell] = {}
+        for cell in cells:
+            if existing_result(results_dir, cell.config) is None:
+                pending.setdefault(config_hash(cell.config), cell)
+        total = len({config_hash(cell.config) for cell in cells})
+        failed: list[tuple[Cell, str]] = []
+        with tqdm(
+            total=total, initial=total - len(pending), unit="cell", disable=not progress,
+            desc=f"leaderboard {profile}", dynamic_ncols=True, file=sys.stderr,
+        ) as bar:
+            outcomes = run_tasks(
+                run_cell, list(pending.values()), executor, workers, scheduler,
+                keys=[f"pb-bench-cell-{digest}" for digest in pending],
+            )
+            for cell, outcome in outcomes:
+                if isinstance(outcome, BaseException):
+                    message = f"{type(outcome).__name__}: {outcome}".splitlines()[0]
+                    failed.append((cell, message))
+                    bar.write(f"pb-bench leaderboard: cell {cell_name(cell)} failed: {message}",
+                              file=sys.stderr)
+                else:
+                    write_result(results_dir, outcome.document, outcome.policy)
+                bar.update()
+    return RunSummary(len(pending) - len(failed), total - len(pending), failed)
+
+
+def default_workers() -> int:
+    """The CPUs this process may run on."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--profile", required=True, choices=PROFILES,
+                        help="smoke: tiny budgets, minutes; paper: the paper's budgets")
+    parser.add_argument("--only", nargs="+", choices=FIGURES, metavar="FIGURE",
+                        help=f"run these figures only ({', '.join(FIGURES)})")
+    parser.add_argument("--workers", type=int, default=default_workers(),
+                        help="worker processes (default: the CPUs available)")
+    parser.add_argument("--executor", choices=EXECUTORS, default="local")
+    parser.add_argument("--scheduler", metavar="tcp://host:port",
+                        help="a Dask scheduler to run on (with --executor dask)")
+    parser.add_argument("--results", type=Path, metavar="DIR",
+                        help=f"where the result files go (default {DEFAULT_RESULTS_DIR} for "
+                        "the paper profile, leaderboard/<profile>/results for the others)")
+    parser.add_argument("--experiments", type=Path, metavar="DIR",
+                        help="a directory of experiment files to use instead of the shipped ones")
+
+
+def run_from_args(args: argparse.Namespace, prog: str = "pb-bench leaderboard") -> int:
+    if args.scheduler is not None and args.executor != "dask":
+        print(f"{prog}: error: --scheduler needs --executor dask", file=sys.stderr)
+        return 2
+    try:
+        summary = run_leaderboard(
+            args.profile, args.only, args.workers, args.executor, args.scheduler, args.results,
+            args.experiments,
+        )
+    except ValueError as error:
+        print(f"{prog}: error: {error}", file=sys.stderr)
+        return 2
+    print(
+        f"{args.profile} profile: {summary.ran} cells run, {summary.skipped} already done, "
+        f"{len(summary.failed)} failed; results in "
+        f"{args.results or profile_dirs(args.profile)[0]}"
+    )
+    return 1 if summary.failed else 0

@@ -1,0 +1,327 @@
+"""``pb-bench report``: the result files into ``LEADERBOARD.md`` and ``figures/*.png``.
+
+:func:`write_report` reads every result file under ``results`` (:mod:`pb_bench.report_data`),
+aggregates each row over its seeds (:mod:`pb_bench.aggregate`), judges the paper's claims
+(:mod:`pb_bench.claims`) and draws the figures (:mod:`pb_bench.figures`) into ``out``:
+
+- ``LEADERBOARD.md``: the claims' verdicts with their rules and evidence, then per figure
+  and env a table: the learner rows (label, protocol, grid value, the final greedy
+  score's mean with its 95% CI, IQM, median, the final stochastic mean, seeds, budget,
+  env steps and wall time per seed), then the reference rows; Figure 4 adds an
+  aggregate across the classic domains (a stratified bootstrap over env × seed);
+- ``figures/fig1.png`` … ``fig7.png`` for each figure that has results, and
+  ``figures/policies.png`` when Figure 4's learner cells saved their policies.
+
+The report owns those files: a figure without results has its old PNG removed, so the
+folder always matches the Markdown. The same results give the same bytes (no dates, no
+absolute paths, sorted files, seeded intervals, deterministic PNGs).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from pb_bench import stats
+from pb_bench.aggregate import env_sort_key, format_interval, format_number, row_table
+from pb_bench.claims import (
+    ALIKE,
+    MUCH_WORSE,
+    NEAR_OPTIMUM,
+    RULES,
+    STATEMENTS,
+    Verdict,
+    evaluate_claims,
+)
+from pb_bench.experiments import expand
+from pb_bench.figures import (
+    ENV_NAMES,
+    METRIC_NAMES,
+    TITLES,
+    Styles,
+    learning_figure,
+    policies_figure,
+    policy_choices,
+)
+from pb_bench.report_data import FIGURES, FORMAT_VERSION, Results, load_results
+from pb_bench.results import collect, result_path
+from pb_core.files import write_atomically
+
+LEADERBOARD_NAME = "LEADERBOARD.md"
+FIGURES_DIR = "figures"
+POLICIES_NAME = "policies.png"
+
+
+@dataclass(frozen=True)
+class Report:
+    """What :func:`write_report` wrote."""
+
+    markdown: Path
+    figures: tuple[Path, ...]
+    result_files: int
+
+
+def write_report(
+    results_dir: str | os.PathLike,
+    out_dir: str | os.PathLike,
+    resamples: int = stats.DEFAULT_RESAMPLES,
+    seed: int = 0,
+    profile: str | None = None,
+    experiments_dir: str | os.PathLike | None = None,
+) -> Report:
+    """Write ``LEADERBOARD.md`` and the figures for the result files in ``results_dir``:
+    every one, or with ``profile`` only those of the profile's current cells
+    (:func:`pb_bench.experiments.expand`), so that a result of a changed configuration or
+    of another profile is never mixed in; the report then says how many cells are done."""
+    coverage = None
+    if profile is None:
+        results = load_results(results_dir)
+    else:
+        collection = collect(results_dir, expand(profile, None, experiments_dir))
+        paths = [result_path(results_dir, document["config"]) for document in collection.results]
+        results = load_results(results_dir, paths)
+        coverage = (
+            f"The {profile} profile: {len(paths)} of {len(paths) + len(collection.missing)} "
+            f"cells have results ({len(collection.missing)} not run yet); "
+            f"{len(collection.ignored)} other result files in the directory belong to no "
+            "current cell (a changed configuration's) and are not read.\n"
+        )
+    out = Path(out_dir)
+    rows = row_table(results, resamples, seed)
+    verdicts = evaluate_claims(rows, results, resamples, seed)
+    styles = Styles(rows)
+    figures_dir = out / FIGURES_DIR
+    written = []
+    for figure in FIGURES:
+        path = figures_dir / f"{figure}.png"
+        figure_rows = rows[rows["figure"] == figure]
+        if figure_rows.empty:
+            path.unlink(missing_ok=True)
+            continue
+        learning_figure(figure, figure_rows, results, styles, path, resamples, seed)
+        written.append(path)
+    choices = policy_choices(rows, results)
+    policies = figures_dir / POLICIES_NAME
+    if choices:
+        policies_figure(choices, results, policies)
+        written.append(policies)
+    else:
+        policies.unlink(missing_ok=True)
+    markdown = out / LEADERBOARD_NAME
+    relative = Path(os.path.relpath(Path(results_dir).resolve(), out.resolve())).as_posix()
+    text = leaderboard_markdown(
+        results, rows, verdicts, relative, bool(choices), resamples, seed, coverage
+    )
+    write_atomically(markdown, lambda stream: stream.write(text.encode("utf-8")))
+    return Report(markdown, tuple(written), len(results.cells))
+
+
+# ----- the Markdown ----------------------------------------------------------------
+
+
+def _cell(text: str) -> str:
+    return text.replace("|", "\\|")
+
+
+def _table(header: list[str], lines: list[list[str]], text_columns: int = 1) -> str:
+    """A Markdown table: the first ``text_columns`` left-aligned, the numbers right."""
+    rule = ["---" if k < text_columns else "---:" for k in range(len(header))]
+    out = ["| " + " | ".join(header) + " |", "| " + " | ".join(rule) + " |"]
+    out += ["| " + " | ".join(_cell(v) for v in line) + " |" for line in lines]
+    return "\n".join(out)
+
+
+def _duration(seconds: float) -> str:
+    if seconds < 120:
+        return f"{seconds:.1f} s"
+    if seconds < 7200:
+        return f"{seconds / 60:.1f} min"
+    return f"{seconds / 3600:.2f} h"
+
+
+def _steps(steps: float) -> str:
+    if steps >= 1e6:
+        return f"{steps / 1e6:.2f} M"
+    if steps >= 1e4:
+        return f"{steps / 1e3:.0f} k"
+    return f"{steps:,.0f}"
+
+
+def _metric_text(rows: pd.DataFrame) -> str:
+    metric = rows["metric"].iat[0]
+    direction = "higher" if rows["higher_is_better"].iat[0] else "lower"
+    return f"{METRIC_NAMES.get(metric, metric)}, {direction} is better"
+
+
+def _env_table(rows: pd.DataFrame) -> str:
+    grid = rows["variant_key"].ne("").any()
+    header = ["row", "kind", "protocol"]
+    if grid:
+        header.append(" / ".join(sorted(set(rows["variant_key"]) - {""})))
+    header += ["final (greedy) mean [95% CI]", "IQM", "median", "stochastic", "seeds",
+               "iterations × m", "env steps / seed", "wall time / seed"]
+    lines = []
+    for _, row in rows.iterrows():
+        learner = row["kind"] == "learner"
+        line = [row["label"], row["kind"], row["protocol"]]
+        if grid:
+            line.append(row["variant"] or "–")
+        line += [
+            format_interval(row["mean"], row["ci_low"], row["ci_high"]),
+            format_number(row["iqm"]),
+            format_number(row["median"]),
+            format_number(row["stochastic"]),
+            str(row["n"]),
+            f"{row['iterations']} × {row['n_trajectories']}" if learner else "–",
+            _steps(row["env_steps"]),
+            _duration(row["wall_time"]),
+        ]
+        lines.append(line)
+    return _table(header, lines, text_columns=4 if grid else 3)
+
+
+def _across_domains(rows: pd.DataFrame, results: Results, resamples: int, seed: int) -> str:
+    """Figure 4 across the classic domains: each learner row's final steps over the
+    optimum's, pooled over env × seed, with the env as the bootstrap's stratum."""
+    fig4 = rows[rows["figure"] == "fig4"]
+    optimum = {row["env_id"]: row["mean"] for _, row in fig4[fig4["kind"] == "optimum"].iterrows()
+               if row["env_kwargs"] == ""}
+    if len(optimum) < 2:
+        return ""
+    cells = results.cells
+    learners = fig4[(fig4["kind"] == "learner") & fig4["env_id"].isin(list(optimum))
+                    & (fig4["env_kwargs"] == "")]
+    lines = []
+    for (label, protocol), group in learners.groupby(["label", "protocol"], sort=True):
+        if set(group["env_id"]) != set(optimum):
+            continue
+        part = cells[cells["row"].isin(group["row"])].sort_values(["env_id", "seed"])
+        ratios = part["final"].to_numpy() / part["env_id"].map(optimum).to_numpy()
+        strata = part["env_id"].to_numpy()
+        low, high = stats.bootstrap_ci(ratios, strata=strata, resamples=resamples, seed=seed)
+        iqm_low, iqm_high = stats.bootstrap_ci(ratios, "iqm", strata, resamples, seed=seed)
+        lines.append((ratios.mean(), [
+            label, protocol, f"{ratios.mean():.2f} [{low:.2f}, {high:.2f}]",
+            f"{stats.iqm(ratios):.2f} [{iqm_low:.2f}, {iqm_high:.2f}]", str(len(ratios)),
+        ]))
+    if not lines:
+        return ""
+    lines.sort(key=lambda item: (item[0], item[1][0], item[1][1]))
+    envs = ", ".join(ENV_NAMES.get(env, env) for env in sorted(optimum, key=env_sort_key))
+    return (
+        f"### Across the classic domains ({envs})\n\n"
+        "Final greedy steps divided by the optimum's (1.00 = optimal, lower is better), "
+        "pooled over domains × seeds; 95% CIs from the bootstrap stratified by domain (each "
+        "resample keeps every domain's number of seeds). Rows measured on every domain.\n\n"
+        + _table(["row", "protocol", "steps / optimum: mean [95% CI]", "IQM [95% CI]",
+                  "runs"], [line for _, line in lines], text_columns=2)
+        + "\n"
+    )
+
+
+def leaderboard_markdown(
+    results: Results,
+    rows: pd.DataFrame,
+    verdicts: list[Verdict],
+    results_path: str,
+    policies: bool,
+    resamples: int = stats.DEFAULT_RESAMPLES,
+    seed: int = 0,
+    coverage: str | None = None,
+) -> str:
+    """The text of ``LEADERBOARD.md`` (module docstring); ``coverage`` says how many of a
+    profile's cells are done."""
+    cells = results.cells
+    versions = ", ".join(sorted(set(cells["package_version"])))
+    commits = sorted({c[:12] for c in cells["git_commit"] if isinstance(c, str)})
+    parts = [
+        "# PolicyBoost Bench leaderboard\n",
+        f"Generated by `pb-bench report` from {len(cells)} result files in `{results_path}/` "
+        f"(format version {FORMAT_VERSION}; package {versions}; git "
+        f"{', '.join(commits) if commits else 'commit not recorded'}). Regenerating from the "
+        "same files gives the same bytes.\n",
+        *([coverage] if coverage else []),
+        "**How to read it.** A learner's headline score is its greedy evaluation after the "
+        "last iteration on the held-out evaluation episodes (`protocol.md`), the same starts "
+        "for every row; *stochastic* is the same evaluation of the policy as sampled. Over "
+        f"seeds: the mean with its 95% percentile bootstrap CI ({resamples} resamples of the "
+        f"seeds, `numpy.random.default_rng({seed})`), the IQM (25% trimmed mean, "
+        "`scipy.stats.trim_mean(x, 0.25)`) and the median. Reference rows (controllers, the "
+        "computed optimum) are not trained. Learner rows are ranked best first, grid rows "
+        "in grid order. The figures show the training curves (the mean of the m trajectories "
+        "sampled at each iteration) and the greedy evaluation curves with their 95% bands.\n",
+        _claims_section(verdicts),
+    ]
+    for figure in FIGURES:
+        figure_rows = rows[rows["figure"] == figure]
+        parts.append(f"## {TITLES[figure]}\n")
+        if figure_rows.empty:
+            parts.append("Not measured: no result files for this figure.\n")
+            continue
+        for (env_id, env_kwargs), env_rows in sorted(
+            figure_rows.groupby(["env_id", "env_kwargs"], sort=False),
+            key=lambda item: (env_sort_key(item[0][0]), item[0][1]),
+        ):
+            kwargs = f" ({env_kwargs})" if env_kwargs else ""
+            parts.append(f"### {ENV_NAMES.get(env_id, env_id)} — `{env_id}`{kwargs}\n")
+            parts.append(f"Final score: {_metric_text(env_rows)}.\n")
+            parts.append(_env_table(env_rows) + "\n")
+        if figure == "fig4":
+            aggregate = _across_domains(rows, results, resamples, seed)
+            if aggregate:
+                parts.append(aggregate)
+        parts.append(f"![{TITLES[figure]}]({FIGURES_DIR}/{figure}.png)\n")
+    parts.append("## Policies\n")
+    if policies:
+        parts.append(
+            "The greedy action over the state plane of each Figure 4 learner's final policy "
+            "on Corridor World (position) and Mountain Car (position × velocity), from the "
+            "seed with the median final score. The optimum's own action map is not drawn: "
+            "the computed optimum stores steps per start, not a policy.\n\n"
+            f"![The greedy action maps]({FIGURES_DIR}/{POLICIES_NAME})\n"
+        )
+    else:
+        parts.append(
+            "Not drawn: no Figure 4 learner cell on Corridor World or Mountain Car saved its "
+            "policy (`policy_file` in its result file; the figure's `save_policies`).\n"
+        )
+    parts.append(_cells_section(rows))
+    return "\n".join(parts)
+
+
+def _claims_section(verdicts: list[Verdict]) -> str:
+    lines = [[v.claim, STATEMENTS[v.claim], v.protocol, f"**{v.verdict}**", v.evidence or "–"]
+             for v in verdicts]
+    rules = "\n".join(f"- **{claim}**: {rule}" for claim, rule in RULES.items())
+    return (
+        "## The paper's claims\n\n"
+        + _table(["claim", "statement", "protocol", "verdict", "evidence (mean [95% CI])"],
+                 lines, text_columns=5)
+        + "\n\n**Rules.** Thresholds fixed from the claims' wording, not from the results: "
+        f"*near the optimum* = at most {NEAR_OPTIMUM}× its steps; *alike* = the worst mean at "
+        f"most {ALIKE}× the best; *worse* = more than {ALIKE}×; *much worse* = more than "
+        f"{MUCH_WORSE}×; *ahead*, *below*, *higher* = 95% CIs over seeds that do not overlap; "
+        "a change *improves* when its CI is above 0. PolicyBoost is its `default` "
+        "configuration; NPPG its `tuned` one; a claim whose rows have no result files is "
+        "*not measured*.\n\n" + rules + "\n"
+    )
+
+
+def _cells_section(rows: pd.DataFrame) -> str:
+    lines = []
+    for figure in FIGURES:
+        part = rows[rows["figure"] == figure]
+        if part.empty:
+            lines.append([figure, "0", "0", "–"])
+            continue
+        learners = part[part["kind"] == "learner"]
+        seeds = sorted(set(learners["n"])) if not learners.empty else []
+        lines.append([figure, str(len(part)), str(int(part["n"].sum())),
+                      "/".join(map(str, seeds)) if seeds else "–"])
+    total = int(np.sum(rows["n"]))
+    return ("## Cells\n\n" + _table(["figure", "rows", "cells", "seeds per learner row"], lines)
+            + f"\n\n{total} cells in all.\n")

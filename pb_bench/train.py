@@ -1,0 +1,97 @@
+"""``pb-bench train``: train one learner on one env with a progress bar and save it.
+
+The learner is ``agents.make(name, config=..., env_id=...)`` (its named configuration
+on that env, the constructor's defaults without one; ``--trajectories`` sets m), trained
+on the leaderboard's env (:mod:`pb_bench.envs`: the env's leaderboard keywords, the
+"paper" or "authors" protocol's starts) for ``iterations`` iterations with ``seed``. The
+bar shows the iteration, the mean headline metric of the iteration's m sampled
+trajectories and the ETA. The learner is saved with ``learner.save(out)``, the file that
+``pb-bench evaluate ENV_ID --agent FILE`` and ``agents.load`` read.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+from tqdm import tqdm
+
+import agents
+import pb_envs
+from agents.base import IterationRecord
+from pb_bench.envs import PROTOCOLS, training_env
+from pb_bench.experiments import env_kwargs
+from pb_core.checks import check_choice, check_positive_int, check_seed
+
+
+def train(
+    env_id: str,
+    learner: str,
+    out: str | os.PathLike,
+    config: str | None = None,
+    iterations: int = 100,
+    seed: int = 0,
+    protocol: str = "paper",
+    n_trajectories: int | None = None,
+    progress: bool = True,
+) -> list[IterationRecord]:
+    """Train and save the learner (module docstring); its history."""
+    check_choice("env id", env_id, pb_envs.ENV_IDS)
+    check_choice("protocol", protocol, PROTOCOLS)
+    iterations = check_positive_int("iterations", iterations)
+    seed = check_seed(seed)
+    out = Path(out)
+    if out.is_dir():
+        raise ValueError(f"invalid out {str(out)!r}: a directory, expected a file name")
+    params = {} if n_trajectories is None else {
+        "n_trajectories": check_positive_int("trajectories", n_trajectories)
+    }
+    model = agents.make(learner, config=config, env_id=env_id, **params)
+    env = training_env(env_id, env_kwargs(env_id), protocol, model._num_envs())
+    try:
+        with tqdm(total=iterations, unit="it", desc=f"{learner} on {env_id}",
+                  disable=not progress, dynamic_ncols=True, file=sys.stderr) as bar:
+
+            def show(record: IterationRecord, trained: agents.Learner) -> None:
+                bar.set_postfix({record.metric: f"{record.mean_metric:.1f}"}, refresh=False)
+                bar.update()
+
+            history = model.learn(env, iterations, seed, callback=show)
+    finally:
+        env.close()
+    model.save(out)
+    return history
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("env_id", choices=pb_envs.ENV_IDS, metavar="ENV_ID",
+                        help=f"one of {', '.join(pb_envs.ENV_IDS)}")
+    parser.add_argument("--learner", required=True, choices=sorted(agents.LEARNERS))
+    parser.add_argument("--config", help="one of the learner's named configurations")
+    parser.add_argument("--iterations", type=int, default=100)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--protocol", choices=PROTOCOLS, default="paper")
+    parser.add_argument("--trajectories", type=int, metavar="M",
+                        help="trajectories per iteration (default: the learner's)")
+    parser.add_argument("--out", required=True, type=Path, metavar="FILE",
+                        help="where to save the learner (agents.load reads it)")
+
+
+def run_from_args(args: argparse.Namespace, prog: str = "pb-bench train") -> int:
+    try:
+        history = train(
+            args.env_id, args.learner, args.out, args.config, args.iterations, args.seed,
+            args.protocol, args.trajectories,
+        )
+    except ValueError as error:
+        print(f"{prog}: error: {error}", file=sys.stderr)
+        return 2
+    last = history[-1]
+    print(
+        f"{args.learner} on {args.env_id}: iteration {last.iteration}, {last.metric} mean "
+        f"{last.mean_metric:.2f} over its sampled trajectories, {last.env_steps} env steps; "
+        f"saved to {args.out}"
+    )
+    return 0
