@@ -64,6 +64,15 @@ sampled) and reward r_t:
 
 then scaled as ``label_scaling`` says (the authors' code: by the max |label|).
 
+The step rewards r_t of the likelihood term are taken in units of the training set's
+largest |r_t|. On the classic domains that unit is 1, so the labels are the authors'
+exactly (their rewards are ±1). Ms. Pac-Man's rewards are points, 10 to 1,600, while
+R(τ) = score/H stays below 1: in points the likelihood term outweighs the reward term by
+up to three orders of magnitude at the steps that score, max-abs scaling leaves every
+other step's label near 0, and the mean score fell from 1,425 to about 1,050 over 50
+iterations; in those units it rose to about 1,850 by iteration 30 (seed 0, m = 50,
+``benchmarks/pacman_demos.py``). On the helicopter the term vanishes anyway (L_i = 0).
+
 ## Continuous actions (section 4.3, the helicopter)
 
 The potential is one additive model per action dimension, Ψ_k(s) from Ψ0 = 0, and the
@@ -166,6 +175,10 @@ def ranking_labels(
     the gradient; ``behaviour_probs`` is then unused.
     """
     rewards = np.asarray(trajectory_rewards, dtype=np.float64)
+    # The step rewards in units of the largest |r_t| (module docstring): 1 on ±1 rewards.
+    unit = max((float(np.abs(r).max()) for r in step_rewards if len(r)), default=0.0)
+    if unit > 0:
+        step_rewards = [r / unit for r in step_rewards]
     scaled_log_p = np.asarray(log_probabilities, dtype=np.float64) / 1000.0
     pair_weights = np.exp(
         -np.subtract.outer(scaled_log_p, scaled_log_p) * np.subtract.outer(rewards, rewards)

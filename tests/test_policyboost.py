@@ -69,6 +69,29 @@ def test_ranking_labels_by_hand():
             assert labels[i][t] == pytest.approx(expected, rel=1e-12, abs=1e-15)
 
 
+def test_ranking_labels_take_step_rewards_in_units_of_the_largest():
+    """Points (Ms. Pac-Man) give the labels of the same rewards in units of the largest;
+    rewards of ±1 (the classic domains) are their own unit, the authors' labels."""
+    rewards = np.array([0.3, 0.1])
+    log_p = np.array([-40.0, -70.0])
+    behaviour = [np.array([0.5, 0.9]), np.array([0.3])]
+    points = [np.array([10.0, 200.0]), np.array([50.0])]
+    in_units = [p / 200.0 for p in points]
+    assert all(
+        np.array_equal(a, b)
+        for a, b in zip(ranking_labels(rewards, log_p, behaviour, points),
+                        ranking_labels(rewards, log_p, behaviour, in_units), strict=True)
+    )
+    unit_rewards = [np.array([-1.0, 1.0]), np.array([-1.0])]
+    scaled = log_p / 1000
+    weights = np.exp(-np.subtract.outer(scaled, scaled) * np.subtract.outer(rewards, rewards))
+    likelihood = weights.sum(axis=1) * scaled - weights @ scaled
+    reward_term = weights.sum(axis=1) * rewards - weights @ rewards
+    labels = ranking_labels(rewards, log_p, behaviour, unit_rewards)
+    expected = (reward_term[0] / 0.9 + likelihood[0] * 1.0) * 0.9 * 0.1
+    assert labels[0][1] == pytest.approx(expected, rel=1e-13)
+
+
 def _pooled(reward_sum, actions, reached):
     """A training-set sample of a trajectory ending with ``reward_sum`` (horizon 10)."""
     from agents.policyboost import _Sample
