@@ -32,9 +32,11 @@ RESULT = re.compile(r"^[0-9a-f]{16}\.json$")
 
 
 def numbers(document):
-    """A result's numbers: everything but the clock's fields."""
+    """A result's numbers: everything but the clock's fields and the git commit (a run from
+    the checkout finds it, one of the installed package does not)."""
     history = [{k: v for k, v in r.items() if k not in TIMING} for r in document["history"]]
-    return {**{k: v for k, v in document.items() if k != "wall_time"}, "history": history}
+    kept = {k: v for k, v in document.items() if k not in ("wall_time", "git_commit")}
+    return {**kept, "history": history}
 
 
 def result_files(folder: Path) -> dict[str, bytes]:
