@@ -5,8 +5,9 @@
 - ``learn(env, iterations, seed, callback)`` runs the paper's loop (``protocol.md``: an
   iteration samples m trajectories with the exploring policy, then updates once) and
   returns the per-iteration :class:`IterationRecord` history. ``env`` is a registered
-  env id or a gymnasium ``VectorEnv``; ``callback(record, learner)`` is called after
-  every iteration.
+  env id or a gymnasium ``VectorEnv`` of ``num_envs`` rows; ``callback(record, learner)``
+  is called after every iteration, when ``learner.last_sample`` holds that iteration's
+  sampled trajectories.
 - A learner's policy is a :mod:`policy family <agents.policies>` over its preferences:
   ``behaviour_probabilities(observations)`` is β, the policy as sampled (exploration
   included), on a batch (discrete actions); ``act(observations, deterministic)`` draws
@@ -148,6 +149,9 @@ class Learner(ABC):
     family: PolicyFamily
     observation_shape: tuple[int, ...] | None = None
     """The shape of one observation of the env the learner was trained on."""
+    last_sample: list[Trajectory] | None = None
+    """The trajectories sampled in the latest iteration of ``learn`` (what the callback
+    reads, e.g. for the sample's expected reward); None before the first iteration."""
 
     def get_params(self) -> dict[str, Any]:
         """The constructor's hyperparameters, read back from the attributes of their names."""
@@ -167,8 +171,9 @@ class Learner(ABC):
 
     # ----- training ----------------------------------------------------------------
 
-    def _num_envs(self) -> int:
-        """Rows of the vector env the learner runs on: m, all sampled in lockstep."""
+    @property
+    def num_envs(self) -> int:
+        """Rows of the vector env ``learn`` runs on: m, all sampled in lockstep."""
         return self.n_trajectories
 
     def learn(
@@ -177,7 +182,7 @@ class Learner(ABC):
         """Train for ``iterations`` iterations; return the per-iteration history."""
         seed = check_seed(seed)
         iterations = check_positive_int("iterations", iterations)
-        env = make_vector_env(env, self._num_envs())
+        env = make_vector_env(env, self.num_envs)
         self.observation_shape = tuple(env.single_observation_space.shape)
         env_seed, action_seed, *own_seeds, act_seed = np.random.SeedSequence(seed).spawn(
             3 + self.random_streams
@@ -192,6 +197,7 @@ class Learner(ABC):
         for iteration in range(1, iterations + 1):
             sampled, times = self._iteration(env, action_rng, reset_seed)
             reset_seed = None
+            self.last_sample = sampled
             env_steps += sum(t.length for t in sampled)
             record = iteration_record(
                 iteration, sampled, env_steps, time.perf_counter() - started, *times

@@ -138,7 +138,9 @@ class SarsaLambda(LinearQPolicy, Learner):
 
     # ----- learning ----------------------------------------------------------------
 
-    def _num_envs(self) -> int:
+    @property
+    def num_envs(self) -> int:
+        """One row: Sarsa(λ) runs its episodes one after another."""
         return 1
 
     def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:

@@ -39,7 +39,7 @@ import agents
 from pb_bench.demonstrations import resolve_demonstrations
 from pb_bench.envs import training_env
 from pb_bench.evaluation import controller_policy, evaluate, learner_policy, metric_of
-from pb_bench.expected_reward import record_expected_reward
+from pb_bench.expected_reward import normalised_expected_reward
 from pb_bench.experiments import Cell
 from pb_bench.results import FORMAT_VERSION, config_hash
 from pb_envs.reference import optimal_steps
@@ -85,11 +85,13 @@ def _run_learner(cell: Cell) -> tuple[dict[str, Any], str | None]:
             config["demonstrations"], env_id, env_kwargs
         )
     learner = agents.LEARNERS[config["learner"]](**params)
-    expected = record_expected_reward(learner) if cell.expected_reward else None
+    expected: list[float] | None = [] if cell.expected_reward else None
     evaluation, iterations = config["evaluation"], config["iterations"]
     evaluations: list[dict[str, Any]] = []
 
     def callback(record: Any, trained: Any) -> None:
+        if expected is not None:
+            expected.append(normalised_expected_reward(trained.last_sample))
         if record.iteration % evaluation["every"] == 0 or record.iteration == iterations:
             evaluations.append({"iteration": record.iteration, **evaluate(
                 env_id, env_kwargs, evaluation["episodes"], evaluation["seed"],
@@ -97,7 +99,7 @@ def _run_learner(cell: Cell) -> tuple[dict[str, Any], str | None]:
             )})
 
     metric, higher = metric_of(env_id, env_kwargs)
-    env = training_env(env_id, env_kwargs, config["protocol"], learner._num_envs())
+    env = training_env(env_id, env_kwargs, config["protocol"], learner.num_envs)
     try:
         history = learner.learn(env, iterations, config["seed"], callback=callback)
     finally:

@@ -15,7 +15,6 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from agents.base import Learner
 from pb_core.trajectory import Trajectory
 
 
@@ -33,22 +32,3 @@ def normalised_expected_reward(trajectories: Sequence[Trajectory]) -> float:
     rewards = np.array([t.trajectory_reward for t in trajectories])
     return float(np.sum(weights * rewards) / np.sum(weights))
 
-
-def record_expected_reward(learner: Learner) -> list[float]:
-    """A list that ``learner.learn`` fills with the normalised expected reward of every
-    iteration's sample, in iteration order.
-
-    The callback of ``learn`` sees an iteration's record, not its trajectories, so this
-    wraps the learner's ``_iteration`` (:class:`agents.base.Learner`: it returns the
-    iteration's m trajectories), on this instance only; the training is unchanged.
-    """
-    values: list[float] = []
-    iteration = learner._iteration
-
-    def recording(env, rng, reset_seed):
-        sampled, times = iteration(env, rng, reset_seed)
-        values.append(normalised_expected_reward(sampled))
-        return sampled, times
-
-    learner._iteration = recording
-    return values

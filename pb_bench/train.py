@@ -49,7 +49,7 @@ def train(
         "n_trajectories": check_positive_int("trajectories", n_trajectories)
     }
     model = agents.make(learner, config=config, env_id=env_id, **params)
-    env = training_env(env_id, env_kwargs(env_id), protocol, model._num_envs())
+    env = training_env(env_id, env_kwargs(env_id), protocol, model.num_envs)
     try:
         with tqdm(total=iterations, unit="it", desc=f"{learner} on {env_id}",
                   disable=not progress, dynamic_ncols=True, file=sys.stderr) as bar:

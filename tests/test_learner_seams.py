@@ -34,6 +34,27 @@ def test_a_callback_that_acts_leaves_training_bit_identical(name, params):
     assert strip(plain) == strip(watched)
 
 
+
+@pytest.mark.parametrize(
+    ("name", "params", "rows"),
+    [("policyboost", {"n_trajectories": 6}, 6), ("nppg", {"n_trajectories": 4}, 4),
+     ("sarsa", {"n_trajectories": 3}, 1)],
+)
+def test_the_callback_reads_the_iterations_sample(name, params, rows):
+    learner = agents.make(name, **params)
+    assert learner.num_envs == rows and learner.last_sample is None
+    seen = []
+
+    def watch(record, trained):
+        sample = trained.last_sample
+        seen.append(sample)
+        assert len(sample) == params["n_trajectories"]
+        assert np.mean([t.length for t in sample]) == record.mean_steps
+        assert np.mean([t.trajectory_reward for t in sample]) == record.mean_trajectory_reward
+
+    learner.learn("CorridorWorld-PB-v0", 3, seed=2, callback=watch)
+    assert len(seen) == 3 and seen[0] is not seen[1] and learner.last_sample is seen[-1]
+
 def test_act_without_a_generator_is_reproducible_after_learn():
     probe = np.full((50, 1), 5.0)
     draws = []
