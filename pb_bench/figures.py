@@ -313,7 +313,8 @@ def _draw_panel(axis: Any, panel: str, rows: pd.DataFrame, results: Results, sty
 def policy_choices(rows: pd.DataFrame, results: Results) -> list[tuple[pd.Series, pd.Series]]:
     """Figure 4's learner rows on Corridor World and Mountain Car whose cells saved their
     policy, each with its median cell: the (lower) median final score among the seeds with
-    a policy file (ties by seed)."""
+    a policy file (ties by seed), with how many seeds kept one (``kept``) of the row's
+    ``seeds``."""
     cells = results.cells
     chosen = []
     learners = rows[(rows["figure"] == "fig4") & (rows["kind"] == "learner")
@@ -325,7 +326,9 @@ def policy_choices(rows: pd.DataFrame, results: Results) -> list[tuple[pd.Series
             continue
         ordered = saved.sort_values(["final", "seed"], ascending=[not row["higher_is_better"],
                                                                   True])
-        chosen.append((row, ordered.iloc[(len(ordered) - 1) // 2]))
+        median = ordered.iloc[(len(ordered) - 1) // 2].copy()
+        median["kept"], median["seeds"] = len(saved), int((cells["row"] == row["row"]).sum())
+        chosen.append((row, median))
     return chosen
 
 
@@ -371,9 +374,11 @@ def policies_figure(choices: list[tuple[pd.Series, pd.Series]], results: Results
             axis.imshow(actions, origin="lower", aspect="auto", interpolation="nearest",
                         cmap=ListedColormap(colours), vmin=-0.5, vmax=len(colours) - 0.5,
                         extent=(*extents[0], *y_extent))
+            kept = ("" if cell["kept"] == cell["seeds"]
+                    else f" ({cell['kept']} of {cell['seeds']} kept)")
             axis.set_title(
-                f"{ENV_NAMES[row['env_id']]} · {row['label']} ({row['protocol']}), seed "
-                f"{cell['seed']}: {cell['final']:.1f} steps", fontsize=9.5,
+                f"{ENV_NAMES[row['env_id']]} · {row['label']}, {row['protocol']} protocol\n"
+                f"seed {cell['seed']}{kept}: {cell['final']:.1f} steps", fontsize=9.5,
             )
             axis.set_xlabel("position x")
             if len(extents) > 1:
@@ -386,6 +391,6 @@ def policies_figure(choices: list[tuple[pd.Series, pd.Series]], results: Results
         figure.legend([Patch(color=colour) for _, colour in legend], [n for n, _ in legend],
                       loc="outside lower center", ncol=len(legend), frameon=False,
                       title="greedy action")
-        figure.suptitle("The greedy action of each learner's final policy (the seed with the "
-                        "median final score)", fontsize=12)
+        figure.suptitle("The greedy action of each learner's final policy (of the seeds whose "
+                        "policy was kept, the one with the median final score)", fontsize=12)
         save_png(figure, path)
