@@ -36,10 +36,11 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
-from pb_bench import stats
+from pb_bench import optimal_policy, stats
 from pb_bench.aggregate import curve_band, env_sort_key, per_seed_curves, variant_sort_key
 from pb_bench.report_data import Results
 from pb_core.files import write_atomically
+from pb_envs.reference import optimal_steps
 
 DPI = 100
 PANEL_SIZE = (4.6, 3.3)
@@ -107,8 +108,10 @@ LEFT, NONE, RIGHT = "#0173b2", "#d9d9d9", "#de8f05"
 ACTION_COLOURS = {"CorridorWorld-PB-v0": (LEFT, RIGHT), "MountainCar-PB-v0": (LEFT, NONE, RIGHT)}
 """Each env's actions in order: Corridor World steps left, right; Mountain Car pushes
 left, not at all, right."""
+SEVERAL_OPTIMAL = "#ffffff"
+"""The optimum's map where several actions are optimal (:data:`pb_bench.optimal_policy.SEVERAL`)."""
 ACTION_LEGEND = (("left (step or push)", LEFT), ("no push (Mountain Car)", NONE),
-                 ("right (step or push)", RIGHT))
+                 ("right (step or push)", RIGHT), ("several optimal (optimum)", SEVERAL_OPTIMAL))
 POLICY_GRIDS = {
     "CorridorWorld-PB-v0": ((0.0, 10.0, 400),),
     "MountainCar-PB-v0": ((-1.2, 0.6, 240), (-0.07, 0.07, 160)),
@@ -337,58 +340,86 @@ def _policy_path(results: Results, cell: pd.Series) -> Path:
     return results.root / cell["policy_file"]
 
 
-def greedy_map(learner: Any, env_id: str) -> tuple[np.ndarray, Sequence[tuple[float, float]]]:
-    """The learner's greedy action over :data:`POLICY_GRIDS` ``[env_id]``: an array
-    (velocity × position for Mountain Car, 1 × position for Corridor World) and the
-    extents."""
+def greedy_map(act: Any, env_id: str) -> tuple[np.ndarray, Sequence[tuple[float, float]]]:
+    """The greedy action ``act(states, deterministic=True)`` over :data:`POLICY_GRIDS`
+    ``[env_id]``: an array (velocity × position for Mountain Car, 1 × position for
+    Corridor World) and the extents."""
     axes = [np.linspace(low, high, points) for low, high, points in POLICY_GRIDS[env_id]]
     mesh = np.meshgrid(*axes, indexing="xy")
     states = np.stack([m.ravel() for m in mesh], axis=1)
-    actions = np.asarray(learner.act(states, deterministic=True)).reshape(mesh[0].shape)
+    actions = np.asarray(act(states, deterministic=True)).reshape(mesh[0].shape)
     extents = [(low, high) for low, high, _ in POLICY_GRIDS[env_id]]
     return np.atleast_2d(actions), extents
 
 
+OPTIMUM_LINE = ("Optimum", "")
+"""The first line of ``policies.png``."""
+
+
+def optimum_map(env_id: str) -> tuple[np.ndarray, Sequence[tuple[float, float]], str]:
+    """The optimum's greedy map of ``env_id`` and its title, with the steps its policy
+    takes from the 200 reference starts next to the stored optimum's."""
+    optimum = optimal_steps(env_id)
+    actions, extents = greedy_map(
+        lambda states, deterministic: optimal_policy.optimal_actions(env_id, states), env_id
+    )
+    if env_id == "MountainCar-PB-v0":
+        grid = optimal_policy.mountain_car_value_iteration()
+        steps = optimal_policy.mountain_car_policy_steps(
+            optimal_policy.reference_starts(env_id), grid).mean()
+        how = (f"value iteration on a {len(grid.positions)} × {len(grid.velocities)} grid: "
+               f"{steps:.1f} steps (optimum {optimum['mean']:.1f})")
+    else:
+        how = f"the nearer exit: {optimum['mean']:.1f} steps, expected"
+    return actions, extents, f"{ENV_NAMES[env_id]} · optimum\n{how}"
+
+
 def policies_figure(choices: list[tuple[pd.Series, pd.Series]], results: Results,
                     path: str | os.PathLike) -> None:
-    """Each chosen row's greedy action map: one line per learner row, Corridor World's
-    positions and Mountain Car's position × velocity plane."""
+    """Each chosen row's greedy action map, under the optimum's (:mod:`pb_bench.optimal_policy`):
+    one line per learner row, Corridor World's positions and Mountain Car's position ×
+    velocity plane."""
     import agents
 
     envs = [env for env in POLICY_GRIDS if any(row["env_id"] == env for row, _ in choices)]
-    names = sorted({(row["label"], row["protocol"]) for row, _ in choices})
+    panels = [(OPTIMUM_LINE, env, *optimum_map(env), (*ACTION_COLOURS[env], SEVERAL_OPTIMAL))
+              for env in envs]
+    for row, cell in choices:
+        learner = agents.load(_policy_path(results, cell))
+        kept = "" if cell["kept"] == cell["seeds"] else f" ({cell['kept']} of {cell['seeds']} kept)"
+        title = (f"{ENV_NAMES[row['env_id']]} · {row['label']}, {row['protocol']} protocol\n"
+                 f"seed {cell['seed']}{kept}: {cell['final']:.1f} steps")
+        panels.append(((row["label"], row["protocol"]), row["env_id"],
+                       *greedy_map(learner.act, row["env_id"]), title,
+                       ACTION_COLOURS[row["env_id"]]))
+    names = [OPTIMUM_LINE, *sorted({(row["label"], row["protocol"]) for row, _ in choices})]
     with mpl.rc_context(_rc()):
         figure = Figure(figsize=(5.2 * len(envs) + 0.4, 2.9 * len(names) + 1.3),
                         layout="constrained")
         axes = np.asarray(figure.subplots(len(names), len(envs), squeeze=False))
         for axis in axes.ravel():
             axis.set_axis_off()
-        for row, cell in choices:
-            axis = axes[names.index((row["label"], row["protocol"])), envs.index(row["env_id"])]
-            learner = agents.load(_policy_path(results, cell))
-            actions, extents = greedy_map(learner, row["env_id"])
-            colours = ACTION_COLOURS[row["env_id"]]
+        for name, env_id, actions, extents, title, colours in panels:
+            axis = axes[names.index(name), envs.index(env_id)]
+            # SEVERAL (-1) takes the last colour, after the env's actions
+            actions = np.where(actions == optimal_policy.SEVERAL, len(colours) - 1, actions)
             axis.set_axis_on()
             axis.grid(False)
             y_extent = extents[1] if len(extents) > 1 else (0.0, 1.0)
             axis.imshow(actions, origin="lower", aspect="auto", interpolation="nearest",
                         cmap=ListedColormap(colours), vmin=-0.5, vmax=len(colours) - 0.5,
                         extent=(*extents[0], *y_extent))
-            kept = ("" if cell["kept"] == cell["seeds"]
-                    else f" ({cell['kept']} of {cell['seeds']} kept)")
-            axis.set_title(
-                f"{ENV_NAMES[row['env_id']]} · {row['label']}, {row['protocol']} protocol\n"
-                f"seed {cell['seed']}{kept}: {cell['final']:.1f} steps", fontsize=9.5,
-            )
+            axis.set_title(title, fontsize=9.5)
             axis.set_xlabel("position x")
             if len(extents) > 1:
                 axis.set_ylabel("velocity ẋ")
             else:
                 axis.set_yticks([])
                 axis.set_box_aspect(0.12)  # a line of positions, drawn as a strip
-        legend = [(name, colour) for name, colour in ACTION_LEGEND
-                  if any(colour in ACTION_COLOURS[env] for env in envs)]
-        figure.legend([Patch(color=colour) for _, colour in legend], [n for n, _ in legend],
+        shown = {colour for *_, colours in panels for colour in colours}
+        legend = [(name, colour) for name, colour in ACTION_LEGEND if colour in shown]
+        figure.legend([Patch(facecolor=colour, edgecolor="#999999") for _, colour in legend],
+                      [n for n, _ in legend],
                       loc="outside lower center", ncol=len(legend), frameon=False,
                       title="greedy action")
         figure.suptitle("The greedy action of each learner's final policy (of the seeds whose "

@@ -280,8 +280,10 @@ def leaderboard_markdown(
         parts.append(
             "The greedy action over the state plane of each Figure 4 learner's final policy "
             "on Corridor World (position) and Mountain Car (position × velocity), from the "
-            "seed with the median final score. The optimum's own action map is not drawn: "
-            "the computed optimum stores steps per start, not a policy.\n\n"
+            "seed with the median final score among those whose policy was kept, under the "
+            "optimum's: the nearer exit on Corridor World, and on Mountain Car a value "
+            "iteration of the steps to the goal on a grid (`pb_bench/optimal_policy.py`; "
+            "white where several actions reach the goal in the same number of steps).\n\n"
             f"![The greedy action maps]({FIGURES_DIR}/{POLICIES_NAME})\n"
         )
     else:

@@ -229,11 +229,11 @@ def test_policies_png_from_saved_learners(tmp_path):
     write_report(results, out)
     assert (out / "figures" / "policies.png").read_bytes() == first
     # The map is the learner's greedy action at each grid state.
-    actions, extents = greedy_map(saved[fx.MOUNTAIN_CAR], fx.MOUNTAIN_CAR)
+    actions, extents = greedy_map(saved[fx.MOUNTAIN_CAR].act, fx.MOUNTAIN_CAR)
     assert actions.shape == (160, 240) and extents == [(-1.2, 0.6), (-0.07, 0.07)]
     state = np.array([[np.linspace(-1.2, 0.6, 240)[17], np.linspace(-0.07, 0.07, 160)[101]]])
     assert actions[101, 17] == saved[fx.MOUNTAIN_CAR].act(state, deterministic=True)[0]
-    corridor, _ = greedy_map(saved[fx.CORRIDOR], fx.CORRIDOR)
+    corridor, _ = greedy_map(saved[fx.CORRIDOR].act, fx.CORRIDOR)
     assert corridor.shape == (1, 400) and set(np.unique(corridor)) <= {0, 1}
 
 
