@@ -10,7 +10,8 @@ aggregates each row over its seeds (:mod:`pb_bench.aggregate`), judges the paper
   env steps and wall time per seed), then the reference rows; Figure 4 adds an
   aggregate across the classic domains (a stratified bootstrap over env × seed);
 - ``figures/fig1.png`` … ``fig7.png`` for each figure that has results, and
-  ``figures/policies.png`` when Figure 4's learner cells saved their policies.
+  ``figures/policies.png`` when Figure 4's learner cells saved their policies, and
+  ``figures/pacman.gif`` (:mod:`pb_bench.animation`) when Figure 7's did.
 
 The report owns those files: a figure without results has its old PNG removed, so the
 folder always matches the Markdown. The same results give the same bytes (no dates, no
@@ -28,6 +29,7 @@ import pandas as pd
 
 from pb_bench import stats
 from pb_bench.aggregate import env_sort_key, format_interval, format_number, row_table
+from pb_bench.animation import pacman_gif
 from pb_bench.claims import (
     ALIKE,
     MUCH_WORSE,
@@ -54,6 +56,7 @@ from pb_core.files import write_atomically
 LEADERBOARD_NAME = "LEADERBOARD.md"
 FIGURES_DIR = "figures"
 POLICIES_NAME = "policies.png"
+PACMAN_NAME = "pacman.gif"
 
 
 @dataclass(frozen=True)
@@ -111,10 +114,15 @@ def write_report(
         written.append(policies)
     else:
         policies.unlink(missing_ok=True)
+    pacman = figures_dir / PACMAN_NAME
+    pacman_caption = pacman_gif(results, pacman)
+    if pacman_caption is not None:
+        written.append(pacman)
     markdown = out / LEADERBOARD_NAME
     relative = Path(os.path.relpath(Path(results_dir).resolve(), out.resolve())).as_posix()
     text = leaderboard_markdown(
-        results, rows, verdicts, relative, bool(choices), resamples, seed, coverage
+        results, rows, verdicts, relative, bool(choices), resamples, seed, coverage,
+        pacman_caption,
     )
     write_atomically(markdown, lambda stream: stream.write(text.encode("utf-8")))
     return Report(markdown, tuple(written), len(results.cells))
@@ -232,9 +240,10 @@ def leaderboard_markdown(
     resamples: int = stats.DEFAULT_RESAMPLES,
     seed: int = 0,
     coverage: str | None = None,
+    pacman: str | None = None,
 ) -> str:
     """The text of ``LEADERBOARD.md`` (module docstring); ``coverage`` says how many of a
-    profile's cells are done."""
+    profile's cells are done, ``pacman`` is the caption of ``figures/pacman.gif``."""
     cells = results.cells
     versions = ", ".join(sorted(set(cells["package_version"])))
     commits = sorted({c[:12] for c in cells["git_commit"] if isinstance(c, str)})
@@ -291,6 +300,11 @@ def leaderboard_markdown(
             "Not drawn: no Figure 4 learner cell on Corridor World or Mountain Car saved its "
             "policy (`policy_file` in its result file; the figure's `save_policies`).\n"
         )
+    parts.append("## Ms. Pac-Man\n")
+    if pacman:
+        parts.append(f"{pacman}\n\n![Ms. Pac-Man's first level]({FIGURES_DIR}/{PACMAN_NAME})\n")
+    else:
+        parts.append("Not drawn: no Figure 7 learner cell kept its policy.\n")
     parts.append(_cells_section(rows))
     return "\n".join(parts)
 
