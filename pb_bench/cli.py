@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -90,8 +91,10 @@ def cmd_report(args: argparse.Namespace) -> int:
     results_dir, out_dir = profile_dirs(args.profile)
     results_dir = args.results or results_dir
     try:
+        readme = Path("README.md") if args.profile == "paper" and args.out is None else None
         written = write_report(
-            results_dir, args.out or out_dir, profile=None if args.every_file else args.profile
+            results_dir, args.out or out_dir, profile=None if args.every_file else args.profile,
+            readme=readme if readme is not None and readme.is_file() else None,
         )
     except ValueError as error:
         print(f"pb-bench report: error: {error}", file=sys.stderr)
@@ -99,6 +102,8 @@ def cmd_report(args: argparse.Namespace) -> int:
     print(f"{written.result_files} result files of the {args.profile} profile from {results_dir}")
     for path in (written.markdown, *written.figures):
         print(f"wrote {path}")
+    if written.readme is not None:
+        print(f"updated the leaderboard block of {written.readme}")
     return 0
 
 
@@ -123,7 +128,9 @@ def build_parser() -> argparse.ArgumentParser:
     report_parser = commands.add_parser(
         "report", help="the result files into LEADERBOARD.md and figures (pb_bench.report)",
         description="Read the leaderboard's result files and write LEADERBOARD.md (the tables "
-        "and the paper's claims' verdicts) and figures/fig1.png ... fig7.png into --out.",
+        "and the paper's claims' verdicts) and figures/fig1.png ... fig7.png into --out. For "
+        "the paper profile into the default --out, a README.md in the current directory with "
+        "the leaderboard block (pb_bench.report.README_START) gets Figure 4 and its table.",
     )
     report_parser.add_argument("--profile", default="paper", choices=PROFILES,
                                help="report this profile's current cells (default: paper)")

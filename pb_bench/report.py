@@ -66,6 +66,8 @@ class Report:
     markdown: Path
     figures: tuple[Path, ...]
     result_files: int
+    readme: Path | None = None
+    """The README whose leaderboard block was rewritten, if any."""
 
 
 def write_report(
@@ -75,11 +77,13 @@ def write_report(
     seed: int = 0,
     profile: str | None = None,
     experiments_dir: str | os.PathLike | None = None,
+    readme: str | os.PathLike | None = None,
 ) -> Report:
     """Write ``LEADERBOARD.md`` and the figures for the result files in ``results_dir``:
     every one, or with ``profile`` only those of the profile's current cells
     (:func:`pb_bench.experiments.expand`), so that a result of a changed configuration or
-    of another profile is never mixed in; the report then says how many cells are done."""
+    of another profile is never mixed in; the report then says how many cells are done.
+    With ``readme``, its leaderboard block is rewritten too (:func:`update_readme`)."""
     coverage = None
     if profile is None:
         results = load_results(results_dir)
@@ -125,7 +129,36 @@ def write_report(
         pacman_caption,
     )
     write_atomically(markdown, lambda stream: stream.write(text.encode("utf-8")))
-    return Report(markdown, tuple(written), len(results.cells))
+    updated = readme is not None and update_readme(readme, out, rows)
+    return Report(markdown, tuple(written), len(results.cells), Path(readme) if updated else None)
+
+
+README_START = "<!-- leaderboard: the block up to its end marker is written by pb-bench report -->"
+README_END = "<!-- /leaderboard -->"
+
+
+def update_readme(readme: str | os.PathLike, out_dir: str | os.PathLike, rows: pd.DataFrame
+                  ) -> bool:
+    """Rewrite the block between :data:`README_START` and :data:`README_END` of ``readme``
+    with Figure 4 (its PNG and :func:`figure4_summary`, linked relative to the README) and
+    a link to ``LEADERBOARD.md``; False (the file untouched) when the README has no such
+    block or Figure 4 has no results."""
+    path = Path(readme)
+    text = path.read_text(encoding="utf-8")
+    start, end = text.find(README_START), text.find(README_END)
+    glance = figure4_summary(rows)
+    if start < 0 or end < start or not glance:
+        return False
+    out = Path(os.path.relpath(Path(out_dir).resolve(), path.parent.resolve())).as_posix()
+    block = (
+        f"{README_START}\n![{TITLES['fig4']}]({out}/{FIGURES_DIR}/fig4.png)\n\n{glance}\n"
+        f"Every table, the verdicts on the paper's claims and all the figures: "
+        f"[`{out}/{LEADERBOARD_NAME}`]({out}/{LEADERBOARD_NAME}).\n"
+    )
+    updated = text[:start] + block + text[end:]
+    if updated != text:
+        write_atomically(path, lambda stream: stream.write(updated.encode("utf-8")))
+    return True
 
 
 # ----- the Markdown ----------------------------------------------------------------
@@ -190,6 +223,39 @@ def _env_table(rows: pd.DataFrame) -> str:
         ]
         lines.append(line)
     return _table(header, lines, text_columns=4 if grid else 3)
+
+
+def figure4_summary(rows: pd.DataFrame) -> str:
+    """Figure 4 at a glance: a line per row (learners first, by label and protocol, then
+    the reference rows), a column per domain of the plain env (no keywords), each cell
+    the final greedy steps' mean [95% CI] over its seeds; empty when Figure 4 has no
+    results."""
+    fig4 = rows[(rows["figure"] == "fig4") & (rows["env_kwargs"] == "")]
+    if fig4.empty:
+        return ""
+    envs = sorted(set(fig4["env_id"]), key=env_sort_key)
+    kinds = {"learner": 0, "controller": 1, "optimum": 2}
+    names = sorted({(kinds[r["kind"]], r["label"], r["protocol"]) for _, r in fig4.iterrows()})
+    lines = []
+    for kind, label, protocol in names:
+        line = [label, protocol]
+        for env in envs:
+            match = fig4[(fig4["label"] == label) & (fig4["protocol"] == protocol)
+                         & (fig4["env_id"] == env)]
+            if match.empty:
+                line.append("–")
+                continue
+            row = match.iloc[0]
+            seeds = f" ({row['n']})" if kind == 0 else ""
+            line.append(format_interval(row["mean"], row["ci_low"], row["ci_high"]) + seeds
+                        if row["n"] > 1 else format_number(row["mean"]))
+        lines.append(line)
+    header = ["row", "protocol", *[f"{ENV_NAMES.get(env, env)} (seeds)" for env in envs]]
+    return (
+        "Final greedy steps to the goal (lower is better): mean [95% CI] over the seeds in "
+        "brackets; the reference rows are deterministic policies and the computed optimum.\n\n"
+        + _table(header, lines, text_columns=2) + "\n"
+    )
 
 
 def _across_domains(rows: pd.DataFrame, results: Results, resamples: int, seed: int) -> str:
@@ -263,6 +329,8 @@ def leaderboard_markdown(
         "computed optimum) are not trained. Learner rows are ranked best first, grid rows "
         "in grid order. The figures show the training curves (the mean of the m trajectories "
         "sampled at each iteration) and the greedy evaluation curves with their 95% bands.\n",
+        *([f"## Summary: the classic domains (Figure 4)\n\n{glance}"]
+          if (glance := figure4_summary(rows)) else []),
         _claims_section(verdicts),
     ]
     for figure in FIGURES:

@@ -353,3 +353,30 @@ def test_cli_errors(tmp_path, capsys):
         main(["report", "--every-file", "--results", str(tmp_path / "nowhere"),
               "--out", str(tmp_path / "out")])
     assert "not a directory" in capsys.readouterr().err
+
+
+def test_the_readme_block_gets_figure_4_and_its_table(reported, tmp_path):
+    from pb_bench.report import README_END, README_START
+
+    readme = tmp_path / "README.md"
+    readme.write_text(f"# Project\n\n{README_START}\nstale\n{README_END}\n\n## After\n")
+    out = tmp_path / "leaderboard"
+    report = write_report(reported / "results", out, readme=readme)
+    assert report.readme == readme
+    text = readme.read_text()
+    assert text.startswith(f"# Project\n\n{README_START}\n![Figure 4")
+    assert "](leaderboard/figures/fig4.png)" in text and "stale" not in text
+    assert text.endswith(f"{README_END}\n\n## After\n")
+    line = next(line for line in text.splitlines()
+                if line.startswith("| PolicyBoost (default) | paper |"))
+    assert line.endswith("(3) |")  # 3 seeds per cell
+    # the same table heads Figure 4 in LEADERBOARD.md
+    assert line in report.markdown.read_text()
+    assert "[`leaderboard/LEADERBOARD.md`](leaderboard/LEADERBOARD.md)" in text
+    again = readme.read_bytes()
+    write_report(reported / "results", out, readme=readme)
+    assert readme.read_bytes() == again
+    plain = tmp_path / "OTHER.md"
+    plain.write_text("# someone else's README\n")
+    assert write_report(reported / "results", out, readme=plain).readme is None
+    assert plain.read_text() == "# someone else's README\n"
