@@ -33,7 +33,6 @@ process. Runs go to ``--workers`` processes; each finished run is a line of the 
 from __future__ import annotations
 
 import argparse
-import contextlib
 import json
 import os
 import time
@@ -50,6 +49,8 @@ from agents.episodes import run_episodes
 from agents.lspi import MAX_SYSTEM_SIZE
 from agents.reference import HelicopterHoverPolicy
 from pb_envs.helicopter import HORIZON
+
+from budget import budgeted_curve
 
 ENV_ID = pb_envs.HELICOPTER_ID
 BATCHES = (1, 50, 1000)
@@ -164,27 +165,13 @@ LEARNERS = {  # label: (learner, named configuration)
 CURVE = (1, 5, 10, 15, 20, 30, 50, 75, 100, 150, 200, 300)
 
 
-class _OutOfTime(Exception):
-    """Raised by the callback of a run whose wall-time budget is spent."""
-
-
 def learning_run(label: str, seed: int, iterations: int, minutes: float) -> dict:
     """One learner configuration for one seed: its curve, the iterations run, wall time."""
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     name, config = LEARNERS[label]
     learner = agents.make(name, config=config, env_id=ENV_ID)
-    curve: list[float] = []
-
-    def record(entry, _learner):
-        curve.append(entry.mean_metric)
-        if entry.wall_time > 60 * minutes:
-            raise _OutOfTime
-
-    clock = time.perf_counter()
-    with contextlib.suppress(_OutOfTime):
-        learner.learn(ENV_ID, iterations, seed, callback=record)
-    return {"label": label, "seed": seed, "seconds": time.perf_counter() - clock,
-            "curve": curve}
+    curve, seconds = budgeted_curve(learner, ENV_ID, iterations, seed, minutes)
+    return {"label": label, "seed": seed, "seconds": seconds, "curve": curve}
 
 
 def controller_steps(episodes: int = 20) -> float:

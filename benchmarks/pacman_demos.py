@@ -28,10 +28,8 @@ already there are not run again, so a killed run resumes.
 from __future__ import annotations
 
 import argparse
-import contextlib
 import json
 import os
-import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
 import gymnasium as gym
@@ -44,6 +42,8 @@ import pb_envs
 from agents.episodes import run_episodes
 from pb_envs.pacman.controllers import CONTROLLERS
 
+from budget import budgeted_curve
+
 ENV_ID = pb_envs.PACMAN_ID
 ENV_KWARGS = {"decision": "junction", "obs_type": "features"}
 LEARNERS = {  # label: (learner, parameters, with the shipped demonstrations)
@@ -54,10 +54,6 @@ LEARNERS = {  # label: (learner, parameters, with the shipped demonstrations)
 CONTROLLER_NAMES = ("random", "greedy", "starter")
 CURVE = (1, 5, 10, 20, 30, 50, 75, 100, 150, 200)
 M = 50
-
-
-class _OutOfTime(Exception):
-    """Raised by the callback of a run whose wall-time budget is spent."""
 
 
 def shipped_demonstrations() -> list:
@@ -73,18 +69,8 @@ def learning_run(label: str, seed: int, iterations: int, minutes: float) -> dict
     env = gym.make_vec(
         ENV_ID, num_envs=M, autoreset_mode=AutoresetMode.DISABLED, **ENV_KWARGS
     )
-    curve: list[float] = []
-
-    def record(entry, _learner):
-        curve.append(entry.mean_metric)
-        if entry.wall_time > 60 * minutes:
-            raise _OutOfTime
-
-    clock = time.perf_counter()
-    with contextlib.suppress(_OutOfTime):
-        learner.learn(env, iterations, seed, callback=record)
-    return {"label": label, "seed": seed, "seconds": time.perf_counter() - clock,
-            "curve": curve}
+    curve, seconds = budgeted_curve(learner, env, iterations, seed, minutes)
+    return {"label": label, "seed": seed, "seconds": seconds, "curve": curve}
 
 
 def controller_score(name: str, games: int, seed: int) -> float:

@@ -5,13 +5,14 @@ import shutil
 
 import numpy as np
 import pytest
-import report_fixture as fx
 from PIL import Image
 
 import agents
 from pb_bench import animation
 from pb_bench.report import write_report
 from pb_envs.pacman.env import PacManEnv
+
+import report_fixture as fx
 
 
 def _hashed_policy(observations):

@@ -11,7 +11,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import report_fixture as fx
 
 import agents
 from pb_bench import stats
@@ -21,6 +20,8 @@ from pb_bench.cli import main
 from pb_bench.figures import greedy_map
 from pb_bench.report import write_report
 from pb_bench.report_data import ResultFileError, config_hash, load_results
+
+import report_fixture as fx
 
 FIGURE_NAMES = [f"fig{k}.png" for k in range(1, 8)]
 
