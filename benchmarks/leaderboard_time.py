@@ -3,7 +3,9 @@ hours on this machine (2 cores).
 
 Reads the committed result files (``leaderboard/results``) of the paper profile's current
 cells: each records its ``wall_time``, the seconds of one worker process. A cell not run
-yet is estimated from the cells done that share its learner, named configuration, env,
+yet costs nothing when it is the same run as a cell done or counted before it (``shared``,
+:mod:`pb_bench.reuse`; a done cell copied from such a run costs nothing either); the
+others are estimated from the cells done that share its learner, named configuration, env,
 protocol and grid value; failing that, its learner, configuration, env and protocol (a
 grid cell from the same learner's Figure 4 row: the estimate says so); cells with no such
 peer are counted as unknown. The wall time on ``--workers`` processes is the CPU time over
@@ -21,7 +23,8 @@ from typing import Any
 
 from pb_bench.experiments import expand
 from pb_bench.report_data import DEFAULT_RESULTS, FIGURES
-from pb_bench.results import collect
+from pb_bench.results import collect, config_hash
+from pb_bench.reuse import run_identity
 
 GOAL_HOURS = 3.0
 
@@ -39,9 +42,20 @@ def main() -> None:
     parser.add_argument("--results", default=str(DEFAULT_RESULTS))
     args = parser.parse_args()
 
-    collection = collect(args.results, expand("paper"))
+    cells = expand("paper")
+    needs_expected = {config_hash(c.config) for c in cells if c.expected_reward}
+    collection = collect(args.results, cells)
     exact, by_row = defaultdict(list), defaultdict(list)
+    # the runs done or already counted (pb_bench.reuse), by identity and by whether they
+    # hold Figure 5's expected reward (a cell that keeps it needs a source that has it)
+    runs = set()
     for document in collection.results:
+        identity = run_identity(document["config"])
+        runs.add((identity, False))
+        if document["expected_reward"] is not None:
+            runs.add((identity, True))
+        if "reused_from" in document:
+            continue
         key, row = _keys(document["config"])
         exact[key].append(document["wall_time"])
         by_row[row].append(document["wall_time"])
@@ -53,10 +67,16 @@ def main() -> None:
         line = table[document["config"]["figure"]]
         line["cells"] += 1
         line["done"] += 1
-        line["done_seconds"] += document["wall_time"]
+        if "reused_from" not in document:
+            line["done_seconds"] += document["wall_time"]
     for config in collection.missing:
         line = table[config["figure"]]
         line["cells"] += 1
+        run = (run_identity(config), config_hash(config) in needs_expected)
+        if run in runs:
+            line["shared"] += 1
+            continue
+        runs.update({run, (run[0], False)})
         key, row = _keys(config)
         if exact.get(key):
             line["estimated_seconds"] += sum(exact[key]) / len(exact[key])
@@ -67,7 +87,7 @@ def main() -> None:
             line["unknown"] += 1
 
     header = (f"{'figure':<7} {'cells':>6} {'done':>6} {'CPU h done':>11} {'CPU h rest':>11} "
-              f"{'(row est.)':>10} {'unknown':>8} {f'wall h on {args.workers}':>12}")
+              f"{'shared':>7} {'(row est.)':>10} {'unknown':>8} {f'wall h on {args.workers}':>12}")
     print(header)
     print("-" * len(header))
     totals = defaultdict(float)
@@ -88,7 +108,8 @@ def main() -> None:
 def _print_line(name: str, line: Mapping[str, float], workers: int) -> None:
     done, rest = line.get("done_seconds", 0.0) / 3600, line.get("estimated_seconds", 0.0) / 3600
     print(f"{name:<7} {int(line.get('cells', 0)):>6} {int(line.get('done', 0)):>6} "
-          f"{done:>11.2f} {rest:>11.2f} {int(line.get('from_row', 0)):>10} "
+          f"{done:>11.2f} {rest:>11.2f} {int(line.get('shared', 0)):>7} "
+          f"{int(line.get('from_row', 0)):>10} "
           f"{int(line.get('unknown', 0)):>8} {(done + rest) / workers:>12.2f}")
 
 

@@ -8,7 +8,8 @@ hash, same config) is skipped; the others run on the executor
 process, atomically, as soon as its cell finishes. So a killed run resumes where it
 stopped: the cells it finished are kept as they are, the one it was running is run
 again, and no partial file is ever read (the temporary files a killed run leaves are
-deleted when the next run starts). A progress bar shows the cells done out of the
+deleted when the next run starts). Cells that are the same run in several figures are
+run once (:mod:`pb_bench.reuse`). A progress bar shows the cells done out of the
 expansion's total and an ETA.
 
 One run at a time writes a results directory: the run holds an exclusive lock on
@@ -39,6 +40,7 @@ from pb_bench.results import (
     remove_temporary_files,
     write_result,
 )
+from pb_bench.reuse import can_serve, derived_result, own_result, representatives, run_identity
 from pb_core.checks import check_choice, check_positive_int
 
 LOCK_NAME = ".leaderboard.lock"
@@ -46,9 +48,11 @@ LOCK_NAME = ".leaderboard.lock"
 
 @dataclass(frozen=True)
 class RunSummary:
-    """What a run did: the cells it ran, skipped (already done) and that failed (with why)."""
+    """What a run did: the cells it ran, the cells it took from a run of the same identity
+    (:mod:`pb_bench.reuse`), skipped (already done) and that failed (with why)."""
 
     ran: int
+    reused: int
     skipped: int
     failed: list[tuple[Cell, str]]
 
@@ -101,29 +105,56 @@ def run_leaderboard(
     with results_lock(results_dir):
         remove_temporary_files(results_dir)
         pending: dict[str, Cell] = {}
+        done: dict[str, list[dict]] = {}
         for cell in cells:
-            if existing_result(results_dir, cell.config) is None:
+            document = existing_result(results_dir, cell.config)
+            if document is None:
                 pending.setdefault(config_hash(cell.config), cell)
+            else:
+                done.setdefault(run_identity(cell.config), []).append(document)
         total = len({config_hash(cell.config) for cell in cells})
         failed: list[tuple[Cell, str]] = []
+        reused = 0
         with tqdm(
             total=total, initial=total - len(pending), unit="cell", disable=not progress,
             desc=f"leaderboard {profile}", dynamic_ncols=True, file=sys.stderr,
         ) as bar:
+            to_run = []
+            for cell in pending.values():
+                source = next((d for d in done.get(run_identity(cell.config), [])
+                               if can_serve(d, cell)), None)
+                if source is None:
+                    to_run.append(cell)
+                    continue
+                policy = (results_dir / source["policy_file"]).read_text(encoding="utf-8") \
+                    if cell.save_policy else None
+                write_result(results_dir, *derived_result(cell, source, results_dir, policy))
+                reused += 1
+                bar.update()
+            plan = representatives(to_run)
+            runnable = [run for _, run, _ in plan.values()]
             outcomes = run_tasks(
-                run_cell, list(pending.values()), executor, workers, scheduler,
-                keys=[f"pb-bench-cell-{digest}" for digest in pending],
+                run_cell, runnable, executor, workers, scheduler,
+                keys=[f"pb-bench-cell-{config_hash(run.config)}" for run in runnable],
             )
-            for cell, outcome in outcomes:
+            for run, outcome in outcomes:
+                first, _, others = plan[run_identity(run.config)]
                 if isinstance(outcome, BaseException):
                     message = f"{type(outcome).__name__}: {outcome}".splitlines()[0]
-                    failed.append((cell, message))
-                    bar.write(f"pb-bench leaderboard: cell {cell_name(cell)} failed: {message}",
-                              file=sys.stderr)
-                else:
-                    write_result(results_dir, outcome.document, outcome.policy)
+                    for cell in (first, *others):
+                        failed.append((cell, message))
+                        bar.write(f"pb-bench leaderboard: cell {cell_name(cell)} failed: "
+                                  f"{message}", file=sys.stderr)
+                        bar.update()
+                    continue
+                write_result(results_dir, *own_result(first, outcome.document, outcome.policy))
                 bar.update()
-    return RunSummary(len(pending) - len(failed), total - len(pending), failed)
+                for cell in others:
+                    write_result(results_dir, *derived_result(
+                        cell, outcome.document, results_dir, outcome.policy))
+                    reused += 1
+                    bar.update()
+    return RunSummary(len(pending) - len(failed) - reused, reused, total - len(pending), failed)
 
 
 def default_workers() -> int:
@@ -161,7 +192,8 @@ def run_from_args(args: argparse.Namespace, prog: str = "pb-bench leaderboard") 
         print(f"{prog}: error: {error}", file=sys.stderr)
         return 2
     print(
-        f"{args.profile} profile: {summary.ran} cells run, {summary.skipped} already done, "
+        f"{args.profile} profile: {summary.ran} cells run, {summary.reused} taken from the same "
+        f"run in another figure, {summary.skipped} already done, "
         f"{len(summary.failed)} failed; results in "
         f"{args.results or profile_dirs(args.profile)[0]}"
     )

@@ -183,6 +183,12 @@ def read_result(path: str | os.PathLike) -> dict[str, Any]:
                 f"holds {len(expected_reward)} values, expected one per iteration "
                 f"({config['iterations']})",
             )
+    if "reused_from" in document:
+        source = check.get(document, "reused_from", "", "str")
+        itself = f"{path.parent.name}/{path.name}"
+        if source == itself or not (path.parent.parent / source).is_file():
+            check.fail("reused_from", f"is {source!r}, not another result file in the results "
+                       "directory")
     if "policy_file" in document:
         policy = check.get(document, "policy_file", "", "str")
         if not (path.parent.parent / policy).is_file():

@@ -25,6 +25,7 @@ from pb_bench.executors import run_tasks
 from pb_bench.experiments import expand
 from pb_bench.leaderboard import run_leaderboard
 from pb_bench.results import collect, config_hash, read_result, result_path
+from pb_bench.reuse import run_identity
 
 CORRIDOR = "CorridorWorld-PB-v0"
 TIMING = {"wall_time", "time_sampling", "time_labels", "time_fit"}
@@ -32,10 +33,12 @@ RESULT = re.compile(r"^[0-9a-f]{16}\.json$")
 
 
 def numbers(document):
-    """A result's numbers: everything but the clock's fields and the git commit (a run from
-    the checkout finds it, one of the installed package does not)."""
+    """A result's numbers: everything but the clock's fields, the git commit (a run from
+    the checkout finds it, one of the installed package does not) and ``reused_from`` (a
+    cell run alone and the same cell copied from another figure's run are the same)."""
     history = [{k: v for k, v in r.items() if k not in TIMING} for r in document["history"]]
-    kept = {k: v for k, v in document.items() if k not in ("wall_time", "git_commit")}
+    kept = {k: v for k, v in document.items()
+            if k not in ("wall_time", "git_commit", "reused_from")}
     return {**kept, "history": history}
 
 
@@ -57,7 +60,9 @@ def test_the_smoke_profile_runs_every_figure_into_valid_files(smoke):
     results, summary = smoke
     cells = expand("smoke")
     assert summary.failed == []
-    assert (summary.ran, summary.skipped) == (len(cells), 0)
+    runs = {run_identity(c.config) for c in cells}
+    assert (summary.ran, summary.reused, summary.skipped) == (
+        len(runs), len(cells) - len(runs), 0)
     expected = {(c.config["figure"], f"{config_hash(c.config)}.json") for c in cells}
     found = {(p.parent.name, p.name) for p in results.glob("*/*.json") if RESULT.match(p.name)}
     assert found == expected
@@ -82,6 +87,28 @@ def test_the_smoke_profile_runs_every_figure_into_valid_files(smoke):
                if c.config["figure"] in ("fig6", "fig7")}
     assert metrics == {"hovering_steps", "game_score"}
     assert not list(results.rglob("*.tmp"))
+
+
+
+def test_a_run_shared_by_figures_is_run_once_and_is_what_running_it_gives(smoke):
+    results, _ = smoke
+    reused = [c for c in expand("smoke")
+              if "reused_from" in read_result(result_path(results, c.config))]
+    assert reused  # the smoke profile's fig1-3 defaults are fig4's PolicyBoost (default) runs
+    for cell in reused:
+        document = read_result(result_path(results, cell.config))
+        source = read_result(results / document["reused_from"])
+        assert "reused_from" not in source
+        assert run_identity(source["config"]) == run_identity(cell.config)
+        assert source["config"]["figure"] != cell.config["figure"]
+        assert (document["history"], document["evaluations"]) == (
+            source["history"], source["evaluations"])
+        assert document["hash"] == config_hash(cell.config) != source["hash"]
+    # the copy is what the cell would have computed: run one of them afresh
+    cell = reused[0]
+    fresh = run_cell(cell).document
+    assert "reused_from" not in fresh
+    assert numbers(fresh) == numbers(read_result(result_path(results, cell.config)))
 
 
 def test_a_saved_policy_is_the_cells_final_policy(smoke):
@@ -169,7 +196,8 @@ def test_a_failing_cell_is_reported_and_the_others_complete(tmp_path, capsys):
     err = capsys.readouterr()
     assert re.search(r"cell fig6/[0-9a-f]{16} \(LSPI, HelicopterHover-PB-v0, paper protocol, "
                      r"seed 0\) failed: ValueError: ", err.err)
-    assert "7 cells run, 0 already done, 1 failed" in err.out
+    assert ("7 cells run, 0 taken from the same run in another figure, 0 already done, "
+            "1 failed") in err.out
     assert len(result_files(results / "fig6")) == 7
 
 
