@@ -1,5 +1,6 @@
 """PolicyBoost on Ms. Pac-Man with the shipped demonstrations (paper section 3.5): the demos
-start in Pool_best, the pool keeps the best trajectories, and the demos shape the policy."""
+start in Pool_best, the pool keeps the best trajectories, the demos shape the policy, and
+a short run improves on random play."""
 
 import gymnasium as gym
 import numpy as np
@@ -9,6 +10,7 @@ from gymnasium.vector import AutoresetMode
 import agents
 import demos
 import pb_envs
+from pb_bench.evaluation import controller_policy, evaluate, learner_policy
 
 
 def _junction_env(m):
@@ -22,22 +24,15 @@ def shipped():
     return demos.load(demos.SHIPPED_DEMOS, decision="junction")
 
 
-class _Recording(agents.PolicyBoost):
-    """PolicyBoost that keeps each iteration's sampled trajectories."""
-
-    def _update(self, sampled):
-        self.sampled.append(sampled)
-        return super()._update(sampled)
-
-
 def test_pool_best_starts_with_the_demos_and_keeps_the_best_trajectories(shipped):
-    learner = _Recording(n_trajectories=8, pool_best=12, demonstrations=shipped)
-    learner.sampled = []
-    learner.learn(_junction_env(8), 2, seed=0)
+    learner = agents.make("policyboost", n_trajectories=8, pool_best=12, demonstrations=shipped)
+    sampled = []
+    learner.learn(_junction_env(8), 2, seed=0,
+                  callback=lambda record, trained: sampled.append(trained.last_sample))
     pooled = learner._best.items
     # After line 8 the pool holds exactly the 12 best of the demos and everything sampled.
     candidates = [t.trajectory_reward for t in shipped] + [
-        t.trajectory_reward for batch in learner.sampled for t in batch
+        t.trajectory_reward for batch in sampled for t in batch
     ]
     assert sorted(s.trajectory.trajectory_reward for s in pooled) == sorted(candidates)[-12:]
     # The demos score far above the first random games, so they are all still there.
@@ -60,3 +55,19 @@ def test_the_demonstrations_shape_the_policy(shipped):
     with_demos, without = agreement(True), agreement(False)
     assert with_demos > 0.32
     assert with_demos > without + 0.05
+
+
+@pytest.mark.slow
+def test_a_short_run_with_the_demonstrations_improves_on_random_play(shipped):
+    """10 iterations of m = 20 with the demos (seed 0): the learned policy, as sampled,
+    scores more than 10% above uniformly random junction play over the same 60 held-out
+    games (measured: 1,706 against 1,391; without the demos 1,542, too close to call)."""
+    learner = agents.make("policyboost", config="default", n_trajectories=20,
+                          demonstrations=shipped)
+    learner.learn(_junction_env(20), 10, seed=0)
+    games = {"env_id": pb_envs.PACMAN_ID, "env_kwargs": {"decision": "junction"},
+             "episodes": 60, "seed": 2_000_000}
+    learned = evaluate(**games, make_decide=learner_policy(learner), modes=("stochastic",))
+    random = evaluate(**games, make_decide=controller_policy("random", pb_envs.PACMAN_ID),
+                      modes=("greedy",))
+    assert learned["stochastic"]["mean"] > 1.1 * random["greedy"]["mean"]
