@@ -6,13 +6,16 @@ by the runner (format version 1)::
     {"format_version": 1, "hash": "<16 hex>", "config": {...}, "package_version": ...,
      "git_commit": ..., "metric": ..., "higher_is_better": ..., "history": [...],
      "evaluations": [...], "expected_reward": [...] | null, "env_steps": ...,
-     "wall_time": ..., "policy_file": "<figure>/<hash>.policy.json" (optional)}
+     "wall_time": ..., "policy_file": "<figure>/<hash>.policy.json" (optional),
+     "reused_from": "<figure>/<hash>.json" (optional)}
 
 ``config`` holds figure, env_id, env_kwargs, kind (learner, controller or optimum),
 learner, config, params, controller, label, variant (the grid coordinates of Figures
 1-3), protocol, seed, iterations, n_trajectories, evaluation and demonstrations;
 ``policy_file``, where the runner saved the cell's final learner, is relative to
-``<results>`` (:mod:`pb_bench.results`) and must be a file there. The
+``<results>`` (:mod:`pb_bench.results`) and must be a file there; ``reused_from`` names
+the result of the same run in another figure that the runner copied the numbers from
+(:mod:`pb_bench.reuse`). The
 **hash** is :func:`config_hash` of the config: the first 16 hex digits of the SHA-256 of
 its canonical JSON (keys sorted, no spaces, ASCII); a file whose hash is not its
 config's, whose name is not ``<hash>.json`` or whose folder is not its figure is an
@@ -48,6 +51,8 @@ from typing import Any
 import pandas as pd
 
 FORMAT_VERSION = 1
+REUSED_FROM = re.compile(r"^fig[1-7]/[0-9a-f]{16}\.json$")
+"""``reused_from``: the result file a copied result came from (:mod:`pb_bench.reuse`)."""
 DEFAULT_OUT = Path("leaderboard")
 """Where the committed leaderboard lives: ``LEADERBOARD.md``, ``figures/``, ``results/``."""
 DEFAULT_RESULTS = DEFAULT_OUT / "results"
@@ -184,11 +189,12 @@ def read_result(path: str | os.PathLike) -> dict[str, Any]:
                 f"({config['iterations']})",
             )
     if "reused_from" in document:
+        # Provenance only: a copied result holds all its numbers, so it stays valid when
+        # its source is not there (a figure's folder copied on its own).
         source = check.get(document, "reused_from", "", "str")
-        itself = f"{path.parent.name}/{path.name}"
-        if source == itself or not (path.parent.parent / source).is_file():
-            check.fail("reused_from", f"is {source!r}, not another result file in the results "
-                       "directory")
+        if not REUSED_FROM.match(source) or source == f"{path.parent.name}/{path.name}":
+            check.fail("reused_from", f"is {source!r}, expected another result file's name, "
+                       "<figure>/<hash>.json")
     if "policy_file" in document:
         policy = check.get(document, "policy_file", "", "str")
         if not (path.parent.parent / policy).is_file():

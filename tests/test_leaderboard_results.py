@@ -120,9 +120,9 @@ def test_optimum_and_controller_documents(reference_cells):
          "field 'format_version' is 2"),
         (lambda text: text.replace('"env_steps": 0', '"env_steps": -1'), "field 'env_steps'"),
         (lambda text: text.replace('"label": "Random"', '"label": "Chance"'), "field 'hash'"),
-        (lambda text: text.replace('"env_steps": 0', '"reused_from": "fig4/0123456789abcdef.json",'
+        (lambda text: text.replace('"env_steps": 0', '"reused_from": "fig4/elsewhere.json",'
                                    ' "env_steps": 0'),
-         "field 'reused_from' is 'fig4/0123456789abcdef.json', not another result file"),
+         "field 'reused_from' is 'fig4/elsewhere.json', expected another result file's name"),
     ],
 )
 def test_invalid_result_files_are_one_clear_line(tmp_path, reference_cells, damage, expected):
