@@ -14,7 +14,9 @@ result was read and written into the report next to the verdict:
 
 The verdict is "holds", "does not hold", or "not measured (cells missing: ...)" when a
 row the rule needs has no result files. A claim is judged under each protocol ("paper",
-then "authors") that has learner rows in the claim's figures. Which row plays
+then "authors") in which the claim's figures have a PolicyBoost row with the fixed
+defaults (Figure 4 runs only the ``authors`` configuration under the authors' protocol,
+so its claims are judged under the paper's). Which row plays
 "PolicyBoost": the ``policyboost`` learner in its ``default`` configuration (the fixed
 defaults; no named configuration counts as the defaults too), without demonstrations
 except in C7; NPPG: its ``tuned`` configuration where there is one; a row of the default
@@ -380,12 +382,15 @@ CLAIM_FIGURES = {
 
 def evaluate_claims(rows: pd.DataFrame, results: Results,
                     resamples: int = stats.DEFAULT_RESAMPLES, seed: int = 0) -> list[Verdict]:
-    """Every claim's verdict under each protocol that has learner rows in the claim's
-    figures ("paper" alone, not measured, when none has); ``rows`` is
+    """Every claim's verdict under each protocol in which the claim's figures have a
+    PolicyBoost row with the fixed defaults ("paper" alone, not measured, when none has);
+    ``rows`` is
     :func:`pb_bench.aggregate.row_table` of ``results``."""
     verdicts = []
     for claim, rule in RULE_FUNCTIONS.items():
-        learners = rows[rows["figure"].isin(CLAIM_FIGURES[claim]) & (rows["kind"] == "learner")]
+        learners = rows[rows["figure"].isin(CLAIM_FIGURES[claim]) & (rows["kind"] == "learner")
+                        & (rows["learner"] == "policyboost")
+                        & rows["config"].map(lambda c: _name(c) in ("default", None))]
         protocols = [p for p in PROTOCOLS if (learners["protocol"] == p).any()] or [PROTOCOLS[0]]
         for protocol in protocols:
             ctx = _Context(rows, results, protocol, resamples, seed)

@@ -381,3 +381,25 @@ def test_the_readme_block_gets_figure_4_and_its_table(reported, tmp_path):
     plain.write_text("# someone else's README\n")
     assert write_report(reported / "results", out, readme=plain).readme is None
     assert plain.read_text() == "# someone else's README\n"
+
+
+def test_a_protocol_without_policyboosts_defaults_is_not_judged(tmp_path):
+    cells = fx.fixture_cells(seeds=2, iterations=4)
+    assert ("C1", "authors") in _claims_of(tmp_path / "as_is", cells)
+    # Figure 4 as the paper profile runs it: only the authors' configuration under the
+    # authors' protocol, which is no claim's PolicyBoost
+    renamed = []
+    for cell in cells:
+        config = cell["config"]
+        if config["protocol"] == "authors":
+            config = {**config, "config": "authors", "label": "PolicyBoost (authors)"}
+            cell = fx.document(config, cell["evaluations"][-1]["greedy"]["mean"])
+        renamed.append(cell)
+    verdicts = _claims_of(tmp_path / "renamed", renamed)
+    assert {protocol for _, protocol in verdicts} == {"paper"}
+    assert verdicts[("C1", "paper")] == "holds"
+
+
+def _claims_of(results_dir: Path, cells: list[dict]) -> dict[tuple[str, str], str]:
+    _write(results_dir, cells)
+    return _claims(results_dir)
