@@ -10,14 +10,15 @@ and otherwise takes the corridor's move, the one the junction step takes. Both e
 from the generator once per tick in the same order, so it is the junction game, tick by
 tick: same score, same ticks (tested).
 
-The game is a single env reset with the evaluation's first seed (``protocol.md``: the
-held-out seeds; the leaderboard's own evaluation plays its 20 episodes as one batch,
-whose games differ from a single env's). Every :data:`TICKS_PER_FRAME`-th tick becomes a
-frame of :data:`FRAME_MS` (about three times the game's speed); the last frame is held
-for :data:`LAST_FRAME_MS`. All frames share one palette: the 256 most frequent colours
-of a sample of them, exactly (the frames have a few hundred colours, most of them the
-text's anti-aliasing, which takes its nearest palette colour). The same game gives the
-same bytes.
+The game drawn is the median-scoring of :data:`CANDIDATE_GAMES` single-env games, reset
+with the evaluation's first seeds (``protocol.md``: the held-out seeds; the
+leaderboard's own evaluation plays its 20 episodes as one batch, whose games differ from
+a single env's). Every :data:`TICKS_PER_FRAME`-th tick becomes a frame of
+:data:`FRAME_MS` (about three times the game's speed); the last frame is held for
+:data:`LAST_FRAME_MS`. All frames share one palette: the 256 most frequent colours of a
+sample of them, exactly (the frames have a few hundred colours, most of them the text's
+anti-aliasing, which takes its nearest palette colour). The same game gives the same
+bytes.
 """
 
 from __future__ import annotations
@@ -43,6 +44,8 @@ from pb_envs.pacman.tables import tables
 TICKS_PER_FRAME = 3
 FRAME_MS = 40
 LAST_FRAME_MS = 3000
+CANDIDATE_GAMES = 9
+"""Games scored to choose the one drawn (its median)."""
 PALETTE_SAMPLE_EVERY = 25
 """The palette is fitted to every 25th frame and the last, stacked."""
 
@@ -61,7 +64,7 @@ class Game:
     cleared: bool
 
 
-def play_ticks(policy: Policy, seed: int, decision: str = "junction", obs_type: str = "features",
+def play_ticks(policy: Policy, seed: int, decision: str = "tick", obs_type: str = "features",
                ghosts: str = "random", every: int = TICKS_PER_FRAME) -> Game:
     """Play the game of ``policy`` at ``decision`` points from a reset with ``seed`` one
     tick at a time (module docstring; ``"tick"``: the policy decides every tick), keeping
@@ -159,9 +162,30 @@ def best_pacman_cell(results: Results) -> pd.Series | None:
     return kept.sort_values(["final", "seed"], ascending=[False, True]).iloc[0]
 
 
+def game_scores(policy: Policy, seeds: range, env_kwargs: dict[str, Any]) -> list[int]:
+    """The score of ``policy``'s game from a single env reset with each seed (at the env's
+    own decision points: the game :func:`play_ticks` draws, without drawing it)."""
+    scores = []
+    for seed in seeds:
+        env = PacManEnv(**env_kwargs)
+        try:
+            observation, info = env.reset(seed=seed)
+            over = False
+            while not over:
+                action = int(np.asarray(policy(observation[None]))[0])
+                observation, _, terminated, truncated, info = env.step(action)
+                over = terminated or truncated
+        finally:
+            env.close()
+        scores.append(info["score"])
+    return scores
+
+
 def pacman_gif(results: Results, path: str | os.PathLike) -> str | None:
     """Draw :func:`best_pacman_cell`'s policy to ``path`` and return the report's caption;
-    None (and no file) when Figure 7 kept no policy."""
+    None (and no file) when Figure 7 kept no policy. The game drawn is the median (the
+    lower one) of :data:`CANDIDATE_GAMES` games from the evaluation's first seeds, so that
+    one unlucky or lucky game does not stand for the policy."""
     import agents
 
     cell = best_pacman_cell(results)
@@ -169,15 +193,21 @@ def pacman_gif(results: Results, path: str | os.PathLike) -> str | None:
         Path(path).unlink(missing_ok=True)
         return None
     config = read_result(results.root / cell["path"])["config"]
-    seed = config["evaluation"]["seed"]
-    learner = agents.load(results.root / cell["policy_file"])
-    game = play_ticks(learner_policy(learner), seed, **config["env_kwargs"])
+    first = config["evaluation"]["seed"]
+    policy = learner_policy(agents.load(results.root / cell["policy_file"]))
+    seeds = range(first, first + CANDIDATE_GAMES)
+    scores = game_scores(policy, seeds, config["env_kwargs"])
+    ranked = sorted(zip(scores, seeds, strict=True))
+    _, seed = ranked[(len(ranked) - 1) // 2]
+    game = play_ticks(policy, seed, **config["env_kwargs"])
     write_game_gif(game, path)
     ending = "clears the level" if game.cleared else "ends without clearing the level"
     return (
         f"{cell['label']}, seed {cell['seed']} (the best final greedy score of Figure 7's "
-        f"kept policies, {cell['final']:,.0f} over the evaluation's episodes), plays one "
-        f"game from the evaluation's first seed ({seed:,}): {game.score:,} points in "
+        f"kept policies, {cell['final']:,.0f} over the evaluation's episodes), plays the "
+        f"median of {CANDIDATE_GAMES} games from single-env resets with seeds {first:,} to "
+        f"{first + CANDIDATE_GAMES - 1:,} (scores {min(scores):,} to {max(scores):,}, mean "
+        f"{np.mean(scores):,.0f}): the game of seed {seed:,}, {game.score:,} points in "
         f"{game.ticks:,} ticks and {game.decisions:,} decisions; it {ending}. One frame "
         f"every {TICKS_PER_FRAME} ticks, {FRAME_MS} ms each."
     )

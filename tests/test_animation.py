@@ -3,6 +3,7 @@
 import io
 import shutil
 
+import gymnasium as gym
 import numpy as np
 import pytest
 from PIL import Image
@@ -13,6 +14,8 @@ from pb_bench.report import write_report
 from pb_envs.pacman.env import PacManEnv
 
 import report_fixture as fx
+
+JUNCTION = {"decision": "junction"}
 
 
 def _hashed_policy(observations):
@@ -65,12 +68,16 @@ def test_bad_decision_is_a_clear_error():
 def test_the_report_draws_the_best_kept_pacman_policy(tmp_path):
     results, out = tmp_path / "results", tmp_path / "out"
     learner = agents.make("policyboost", n_trajectories=4)
-    learner.learn("pb_envs:PacMan-PB-v0", iterations=1, seed=0)
+    learner.learn(gym.make_vec("PacMan-PB-v0", num_envs=4, decision="junction"), 1, seed=0)
     learner.save(tmp_path / "pacman.json")
-    best = None
+    best, plain = None, []
     for cell in fx.fixture_cells(seeds=2, iterations=4):
         config = cell["config"]
         if config["figure"] == "fig7" and config["kind"] == "learner":
+            # at junction decisions, as the leaderboard's Figure 7
+            config = {**config, "env_kwargs": JUNCTION}
+            cell = fx.document(config, cell["evaluations"][-1]["greedy"]["mean"])
+            plain.append(cell)
             policy = f"fig7/{cell['hash']}.policy.json"
             (results / "fig7").mkdir(parents=True, exist_ok=True)
             shutil.copy(tmp_path / "pacman.json", results / policy)
@@ -82,18 +89,23 @@ def test_the_report_draws_the_best_kept_pacman_policy(tmp_path):
     report = write_report(results, out)
     gif = out / "figures" / "pacman.gif"
     assert gif in report.figures
-    game = animation.play_ticks(animation.learner_policy(agents.load(tmp_path / "pacman.json")),
-                                1_000_000, decision="tick")
+    policy = animation.learner_policy(agents.load(tmp_path / "pacman.json"))
+    seeds = range(1_000_000, 1_000_000 + animation.CANDIDATE_GAMES)
+    scores = animation.game_scores(policy, seeds, JUNCTION)
+    median = sorted(zip(scores, seeds, strict=True))[(len(scores) - 1) // 2][1]
+    game = animation.play_ticks(policy, median, **JUNCTION)
+    assert game.score == scores[median - 1_000_000]
     markdown = report.markdown.read_text()
     assert f"{best[1]}, seed {best[2]} (the best final greedy score" in markdown
-    assert f"{game.score:,} points in {game.ticks:,} ticks" in markdown
+    assert f"the game of seed {median:,}, {game.score:,} points in {game.ticks:,} ticks" in (
+        markdown)
     assert "![Ms. Pac-Man's first level](figures/pacman.gif)" in markdown
     first = gif.read_bytes()
     write_report(results, out)
     assert gif.read_bytes() == first
     for path in (results / "fig7").glob("*.policy.json"):
         path.unlink()
-    for cell in fx.fixture_cells(seeds=2, iterations=4):
+    for cell in plain:  # the same cells, no policy kept
         fx.write(results, cell)
     write_report(results, out)
     assert not gif.exists()
