@@ -373,7 +373,7 @@ def leaderboard_markdown(
         parts.append(f"{pacman}\n\n![Ms. Pac-Man's first level]({FIGURES_DIR}/{PACMAN_NAME})\n")
     else:
         parts.append("Not drawn: no Figure 7 learner cell kept its policy.\n")
-    parts.append(_cells_section(rows))
+    parts.append(_cells_section(rows, results))
     return "\n".join(parts)
 
 
@@ -395,17 +395,22 @@ def _claims_section(verdicts: list[Verdict]) -> str:
     )
 
 
-def _cells_section(rows: pd.DataFrame) -> str:
+def _cells_section(rows: pd.DataFrame, results: Results) -> str:
+    cells = results.cells
     lines = []
     for figure in FIGURES:
         part = rows[rows["figure"] == figure]
         if part.empty:
-            lines.append([figure, "0", "0", "–"])
+            lines.append([figure, "0", "0", "0", "–"])
             continue
         learners = part[part["kind"] == "learner"]
         seeds = sorted(set(learners["n"])) if not learners.empty else []
-        lines.append([figure, str(len(part)), str(int(part["n"].sum())),
+        copied = cells[(cells["figure"] == figure)]["reused_from"].map(
+            lambda source: isinstance(source, str)).sum()
+        lines.append([figure, str(len(part)), str(int(part["n"].sum())), str(int(copied)),
                       "/".join(map(str, seeds)) if seeds else "–"])
     total = int(np.sum(rows["n"]))
-    return ("## Cells\n\n" + _table(["figure", "rows", "cells", "seeds per learner row"], lines)
+    return ("## Cells\n\nA cell *copied* is the same run as a cell of another figure, run "
+            "once (`pb_bench/reuse.py`: its numbers, with `reused_from` naming the source).\n\n"
+            + _table(["figure", "rows", "cells", "copied", "seeds per learner row"], lines)
             + f"\n\n{total} cells in all.\n")

@@ -380,6 +380,7 @@ def load_results(
             "package_version": document["package_version"],
             "git_commit": document["git_commit"],
             "policy_file": document.get("policy_file"),
+            "reused_from": document.get("reused_from"),
             "path": path.relative_to(root).as_posix(),
         })
         training.extend(

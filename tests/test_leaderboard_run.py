@@ -104,6 +104,14 @@ def test_a_run_shared_by_figures_is_run_once_and_is_what_running_it_gives(smoke)
         assert (document["history"], document["evaluations"]) == (
             source["history"], source["evaluations"])
         assert document["hash"] == config_hash(cell.config) != source["hash"]
+    # the report counts them per figure
+    from pb_bench.report import write_report
+
+    markdown = write_report(results, results.parent / "report").markdown.read_text()
+    for figure in ("fig1", "fig4"):
+        copied = sum(c.config["figure"] == figure for c in reused)
+        line = next(line for line in markdown.splitlines() if line.startswith(f"| {figure} |"))
+        assert line.split(" | ")[3] == str(copied)
     # the copy is what the cell would have computed: run one of them afresh
     cell = reused[0]
     fresh = run_cell(cell).document
