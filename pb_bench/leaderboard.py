@@ -126,8 +126,9 @@ def run_leaderboard(
                 if source is None:
                     to_run.append(cell)
                     continue
-                policy = (results_dir / source["policy_file"]).read_text(encoding="utf-8") \
-                    if cell.save_policy else None
+                policy = None
+                if cell.save_policy:
+                    policy = (results_dir / source["policy_file"]).read_text(encoding="utf-8")
                 write_result(results_dir, *derived_result(cell, source, results_dir, policy))
                 reused += 1
                 bar.update()
