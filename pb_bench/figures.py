@@ -86,6 +86,7 @@ LEARNER_COLOURS = {
     ("policyboost", "default", True): "#cc78bc",
     ("policyboost", None, True): "#cc78bc",
     ("nppg", "tuned", False): "#de8f05",
+    ("nppg", None, False): "#de8f05",
     ("nppg", "authors", False): "#9c5b00",
     ("reinforce", None, False): "#029e73",
     ("reinforce", "tuned", False): "#029e73",
@@ -99,8 +100,11 @@ SPARE_COLOURS = ("#fbafe4", "#949494", "#8172b3", "#64b5cd", "#937860", "#ece133
 OPTIMUM_STYLE = ("#000000", (0, (6, 3)))
 CONTROLLER_STYLES = (
     ("#6e6e6e", (0, (1, 1.5))), ("#4d4d4d", (0, (6, 2, 1, 2))), ("#a0a0a0", (0, (3, 2))),
-    ("#262626", (0, (1, 1))),
+    ("#262626", (0, (10, 3))), ("#3a3a3a", (0, (5, 1.5, 1, 1.5, 1, 1.5))),
+    ("#7a7a7a", (0, (8, 2, 2, 2))),
 )
+"""One line per reference controller of a report (there are six: random, greedy, hover,
+nearer-exit, starter, velocity-sign), so that no two share a style."""
 PROTOCOL_DASHES = {"paper": "-", "authors": (0, (4, 2))}
 SEABORN_DASHES = {"paper": "", "authors": (4, 2)}
 """The same dashes in seaborn's spelling."""
@@ -227,8 +231,9 @@ def learning_figure(figure_name: str, rows: pd.DataFrame, results: Results, styl
         protocol_entries = dict(sorted(legend["protocols"].items(), reverse=True))
         entries = {**legend["learners"], **protocol_entries, **legend["references"]}
         figure.legend(
-            list(entries.values()), list(entries), loc="outside right upper",
+            list(entries.values()), list(entries), loc="outside right center",
             title=GRID_TITLES.get(figure_name), frameon=False, fontsize=9,
+            handlelength=4.0,  # long enough to tell the reference lines' dash patterns apart
         )
         save_png(figure, path)
 
