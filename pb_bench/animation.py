@@ -68,12 +68,15 @@ def play_ticks(policy: Policy, seed: int, decision: str = "tick", obs_type: str 
                ghosts: str = "random", every: int = TICKS_PER_FRAME) -> Game:
     """Play the game of ``policy`` at ``decision`` points from a reset with ``seed`` one
     tick at a time (module docstring; ``"tick"``: the policy decides every tick), keeping
-    the frame of the start and of every ``every``-th tick."""
+    the frame of the start and of every ``every``-th tick (``every=0``: no frames, the
+    game only)."""
     decision = check_choice("decision", decision, DECISIONS)
-    env = PacManEnv(render_mode="rgb_array", obs_type=obs_type, decision="tick", ghosts=ghosts)
+    drawn = every > 0
+    env = PacManEnv(render_mode="rgb_array" if drawn else None, obs_type=obs_type,
+                    decision="tick", ghosts=ghosts)
     try:
         observation, _ = env.reset(seed=seed)
-        frames = [env.render()]
+        frames = [env.render()] if drawn else []
         corridor = tables().options
         ticks = decisions = 0
         decide, over, info = True, False, {}
@@ -89,7 +92,7 @@ def play_ticks(policy: Policy, seed: int, decision: str = "tick", obs_type: str 
             over = terminated or truncated
             decide = decision == "tick" or bool(
                 ends_junction_step(env.game, np.array([info["life_lost"]]))[0])
-            if ticks % every == 0 or over:
+            if drawn and (ticks % every == 0 or over):
                 frames.append(env.render())
         return Game(frames, info["score"], ticks, decisions, info["goal_reached"])
     finally:
@@ -162,25 +165,6 @@ def best_pacman_cell(results: Results) -> pd.Series | None:
     return kept.sort_values(["final", "seed"], ascending=[False, True]).iloc[0]
 
 
-def game_scores(policy: Policy, seeds: range, env_kwargs: dict[str, Any]) -> list[int]:
-    """The score of ``policy``'s game from a single env reset with each seed (at the env's
-    own decision points: the game :func:`play_ticks` draws, without drawing it)."""
-    scores = []
-    for seed in seeds:
-        env = PacManEnv(**env_kwargs)
-        try:
-            observation, info = env.reset(seed=seed)
-            over = False
-            while not over:
-                action = int(np.asarray(policy(observation[None]))[0])
-                observation, _, terminated, truncated, info = env.step(action)
-                over = terminated or truncated
-        finally:
-            env.close()
-        scores.append(info["score"])
-    return scores
-
-
 def pacman_gif(results: Results, path: str | os.PathLike) -> str | None:
     """Draw :func:`best_pacman_cell`'s policy to ``path`` and return the report's caption;
     None (and no file) when Figure 7 kept no policy. The game drawn is the median (the
@@ -196,7 +180,7 @@ def pacman_gif(results: Results, path: str | os.PathLike) -> str | None:
     first = config["evaluation"]["seed"]
     policy = learner_policy(agents.load(results.root / cell["policy_file"]))
     seeds = range(first, first + CANDIDATE_GAMES)
-    scores = game_scores(policy, seeds, config["env_kwargs"])
+    scores = [play_ticks(policy, seed, **config["env_kwargs"], every=0).score for seed in seeds]
     ranked = sorted(zip(scores, seeds, strict=True))
     _, seed = ranked[(len(ranked) - 1) // 2]
     game = play_ticks(policy, seed, **config["env_kwargs"])

@@ -42,6 +42,8 @@ def test_the_tick_by_tick_game_is_the_decision_game(decision):
     if decision == "junction":
         assert game.decisions < game.ticks / 3  # corridors are followed without asking
     assert len(game.frames) == 1 + game.ticks // 50 + (game.ticks % 50 > 0)
+    undrawn = animation.play_ticks(_hashed_policy, 1_000_000, decision=decision, every=0)
+    assert (undrawn.score, undrawn.ticks, undrawn.frames) == (game.score, game.ticks, [])
     assert game.frames[0].shape == (568, 448, 3)
 
 
@@ -91,7 +93,8 @@ def test_the_report_draws_the_best_kept_pacman_policy(tmp_path):
     assert gif in report.figures
     policy = animation.learner_policy(agents.load(tmp_path / "pacman.json"))
     seeds = range(1_000_000, 1_000_000 + animation.CANDIDATE_GAMES)
-    scores = animation.game_scores(policy, seeds, JUNCTION)
+    scores = [s.score for s in (animation.play_ticks(policy, seed, **JUNCTION, every=0)
+                                for seed in seeds)]
     median = sorted(zip(scores, seeds, strict=True))[(len(scores) - 1) // 2][1]
     game = animation.play_ticks(policy, median, **JUNCTION)
     assert game.score == scores[median - 1_000_000]
