@@ -183,6 +183,7 @@ class Learner(ABC):
         seed = check_seed(seed)
         iterations = check_positive_int("iterations", iterations)
         env = make_vector_env(env, self.num_envs)
+        self._check_env(env)
         self.observation_shape = tuple(env.single_observation_space.shape)
         env_seed, action_seed, *own_seeds, act_seed = np.random.SeedSequence(seed).spawn(
             3 + self.random_streams
@@ -206,6 +207,11 @@ class Learner(ABC):
             if callback is not None:
                 callback(record, self)
         return history
+
+    def _check_env(self, env: Any) -> None:
+        """Raise the one-line error if the settings do not fit ``env``, before ``learn``
+        changes anything (nothing to check by default)."""
+        return None
 
     @abstractmethod
     def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:

@@ -43,7 +43,7 @@ import numpy as np
 
 from agents.policies import SAMPLINGS, DifferentiableFamily, GibbsFamily
 from agents.potential import TreePotential, VectorTreePotential
-from agents.tree_policy import TreePolicyLearner
+from agents.tree_policy import TreePolicyLearner, check_action_features
 from pb_core.checks import check_choice, check_number, check_positive_int
 from pb_core.trajectory import Trajectory
 
@@ -92,7 +92,8 @@ class NPPG(TreePolicyLearner):
       give examples;
     - ``n_trajectories`` m (50), sampled per iteration;
     - ``tree_depth`` (100), ``min_leaf_fraction`` (0.005), ``prune_fraction`` (0),
-      ``num_threads`` (1): the trees, with PolicyBoost's defaults (:mod:`agents.potential`).
+      ``num_threads`` (1): the trees, with PolicyBoost's defaults (:mod:`agents.potential`);
+    - ``action_features`` (None): as PolicyBoost's (:mod:`agents.tree_policy`).
     """
 
     name: ClassVar[str] = "nppg"
@@ -110,6 +111,7 @@ class NPPG(TreePolicyLearner):
         tree_depth: int = 100,
         min_leaf_fraction: float = 0.005,
         prune_fraction: float = 0.0,
+        action_features: str | list[list[int]] | None = None,
         num_threads: int = 1,
     ):
         self.step_size = check_number("step_size", step_size, 0.0, open_low=True)
@@ -125,6 +127,7 @@ class NPPG(TreePolicyLearner):
         )
         self.prune_fraction = check_number("prune_fraction", prune_fraction, 0.0, 0.9)
         self.num_threads = check_positive_int("num_threads", num_threads)
+        self.action_features = check_action_features(action_features)
         self.sampling = check_choice("sampling", sampling, SAMPLINGS)
         self.family = GibbsFamily(self.epsilon, self.sampling)
         self.potential: TreePotential | VectorTreePotential | None = None

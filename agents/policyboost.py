@@ -125,7 +125,7 @@ import numpy as np
 from agents.policies import SAMPLINGS, GibbsFamily, softmax
 from agents.pools import BestPool, ReservoirPool
 from agents.potential import TreePotential, VectorTreePotential
-from agents.tree_policy import TreePolicyLearner
+from agents.tree_policy import TreePolicyLearner, check_action_features
 from pb_core.checks import check_choice, check_number, check_positive_int
 from pb_core.trajectory import Trajectory
 
@@ -245,6 +245,9 @@ class PolicyBoost(TreePolicyLearner):
     - ``prune_fraction`` in [0, 0.9]: the share of each tree's examples held out for
       reduced-error pruning (:mod:`agents.pruning`; 0: no pruning; the authors' WEKA
       REPTrees held out a third);
+    - ``action_features``: None, ``"env"`` or one list of state columns per action, the
+      block of features about that action (:mod:`agents.tree_policy`; None: the rows are
+      the state and the action, as the paper's);
     - ``num_threads``: LightGBM threads (1 is fastest for these data sizes on 2 cores);
     - ``demonstrations``: trajectories put into Pool_best at line 1 (section 3.5).
 
@@ -272,6 +275,7 @@ class PolicyBoost(TreePolicyLearner):
         label_scaling: str = "max_abs",
         min_leaf_fraction: float = 0.002,
         prune_fraction: float = 0.0,
+        action_features: str | list[list[int]] | None = None,
         num_threads: int = 1,
         demonstrations: list[Trajectory] | None = None,
     ):
@@ -290,6 +294,7 @@ class PolicyBoost(TreePolicyLearner):
         )
         self.prune_fraction = check_number("prune_fraction", prune_fraction, 0.0, 0.9)
         self.num_threads = check_positive_int("num_threads", num_threads)
+        self.action_features = check_action_features(action_features)
         self.demonstrations = list(demonstrations or [])
         if not all(isinstance(d, Trajectory) for d in self.demonstrations):
             raise ValueError(

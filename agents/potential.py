@@ -25,6 +25,20 @@ split separates) is stored by LightGBM as a one-leaf tree whose value is the mea
 without the learning rate (LightGBM's constant-tree path skips the shrinkage); the
 potential stores η_t times that mean, the η_t·h_t of a least-squares h_t without a split.
 
+Action features (``action_features``, off by default). A state whose features come in
+one block per action (Ms. Pac-Man's: per direction, the distance through that move to
+the nearest pill, ghost, ...) can name, for every action, the columns of its block.
+A row is then that action's block, followed by the whole state and the action,
+
+    x(s, a) = (s[c_a1], ..., s[c_ak], s_1, ..., s_d, a),
+
+so that one split on "the distance to a pill through the move" serves every move,
+where on the plain rows a tree must split on the action first and learn each move's
+rule from its own examples. An action without a block (an empty list: Ms. Pac-Man's
+NEUTRAL) has NaN there, LightGBM's missing value. Ψ is then evaluated on the
+materialised rows (:meth:`~agents.forest.Forest.predict`), still bit-identical to
+LightGBM's ``predict``; the action stays a categorical feature, the last one.
+
 Continuous actions (the paper's helicopter: "four policy functions simultaneously, each
 for an input") use :class:`VectorTreePotential`: one forest per action dimension over
 the state alone, Ψ(s) = Ψ0 + Σ_t η_t h_t(s) with h_t(s) in R^k, one tree per dimension
@@ -151,13 +165,51 @@ class _TreeSettings:
         }
 
 
+def action_feature_columns(action_features: list, n_actions: int, state_width: int) -> np.ndarray:
+    """The ``(n_actions, k)`` int array of each action's block columns (-1: none), from
+    a list of one list of column indices per action, the non-empty ones of one length
+    k >= 1 (module docstring); a ValueError naming what is wrong otherwise."""
+    if not isinstance(action_features, (list, tuple)) or len(action_features) != n_actions:
+        raise ValueError(
+            f"invalid action_features {action_features!r}: expected a list of {n_actions} "
+            "lists of column indices, one per action"
+        )
+    widths = {len(block) for block in action_features if len(block)}
+    if len(widths) != 1:
+        raise ValueError(
+            f"invalid action_features {action_features!r}: expected the non-empty blocks "
+            "to have one length"
+        )
+    columns = np.full((n_actions, widths.pop()), -1, dtype=np.int64)
+    for action, block in enumerate(action_features):
+        for k, column in enumerate(block):
+            if isinstance(column, bool) or not isinstance(column, (int, np.integer)) or not (
+                0 <= column < state_width
+            ):
+                raise ValueError(
+                    f"invalid action_features column {column!r} of action {action}: "
+                    f"expected an int in [0, {state_width})"
+                )
+            columns[action, k] = column
+    return columns
+
+
 class TreePotential(_TreeSettings):
     """Ψ over ``n_actions`` discrete actions, grown one tree at a time."""
 
-    def __init__(self, n_actions: int, initial_value: float = 1.0, **tree_settings):
-        """``tree_settings``: those of :class:`_TreeSettings` (depth, leaves, threads, pruning)."""
+    def __init__(
+        self,
+        n_actions: int,
+        initial_value: float = 1.0,
+        action_columns: np.ndarray | None = None,
+        **tree_settings,
+    ):
+        """``action_columns``: each action's block columns, from
+        :func:`action_feature_columns` (None: rows are the state and the action);
+        ``tree_settings``: those of :class:`_TreeSettings` (depth, leaves, threads, pruning)."""
         super().__init__(initial_value, **tree_settings)
         self.n_actions = int(n_actions)
+        self.action_columns = action_columns
         self._forest = Forest()
 
     @property
@@ -165,9 +217,16 @@ class TreePotential(_TreeSettings):
         return self._forest.n_trees
 
     def features(self, states: np.ndarray, actions: np.ndarray) -> np.ndarray:
-        """The model's input rows: the raw state features, then the action."""
+        """The model's input rows: the action's block if there are action features,
+        then the raw state features, then the action."""
+        actions = np.asarray(actions)
         states = np.asarray(states, dtype=np.float64).reshape(len(actions), -1)
-        return np.column_stack((states, np.asarray(actions, dtype=np.float64)))
+        if self.action_columns is None:
+            return np.column_stack((states, actions.astype(np.float64)))
+        columns = self.action_columns[actions]
+        block = np.take_along_axis(states, np.maximum(columns, 0), axis=1)
+        block[columns < 0] = np.nan
+        return np.column_stack((block, states, actions.astype(np.float64)))
 
     def fit_tree(
         self,
@@ -224,8 +283,15 @@ class TreePotential(_TreeSettings):
         if trees * len(states) * self.n_actions >= DEDUPLICATE_FROM:
             unique, inverse = unique_rows(states)
             if len(unique) < len(states):
-                return self._forest.predict_actions(unique, self.n_actions, since, until)[inverse]
-        return self._forest.predict_actions(states, self.n_actions, since, until)
+                return self._scores(unique, since, until)[inverse]
+        return self._scores(states, since, until)
+
+    def _scores(self, states: np.ndarray, since: int, until: int | None) -> np.ndarray:
+        if self.action_columns is None:
+            return self._forest.predict_actions(states, self.n_actions, since, until)
+        actions = np.tile(np.arange(self.n_actions), len(states))
+        rows = self.features(np.repeat(states, self.n_actions, axis=0), actions)
+        return self._forest.predict(rows, since, until).reshape(len(states), self.n_actions)
 
 
 class VectorTreePotential(_TreeSettings):

@@ -26,6 +26,13 @@ those of the Gaussian family with ε = 1), and ``"gibbs"`` draws the Gaussian fr
 first iteration. ``act(deterministic=True)`` takes argmax_a Ψ(s, a), or Ψ(s) clipped
 to the box. Ψ is saved as its merged LightGBM model(s), so a loaded learner gives
 bit-identical probabilities.
+
+Action features (discrete actions), ``action_features``: ``None`` (the rows are the
+state and the action), ``"env"`` (the blocks the env names in its
+``metadata["action_features"]``, as Ms. Pac-Man's ``obs_type="features"`` does; an env
+that names none is refused when ``learn`` starts) or an explicit list of one list of
+column indices per action (:mod:`agents.potential`). The resolved columns are saved
+with the model.
 """
 
 from __future__ import annotations
@@ -37,7 +44,7 @@ from gymnasium import spaces
 
 from agents.base import BatchLearner
 from agents.policies import GaussianFamily, GibbsFamily, PolicyFamily, is_bounded_vector_box
-from agents.potential import TreePotential, VectorTreePotential
+from agents.potential import TreePotential, VectorTreePotential, action_feature_columns
 
 
 class TreePolicyLearner(BatchLearner):
@@ -46,7 +53,8 @@ class TreePolicyLearner(BatchLearner):
     Subclasses set ``initial_potential`` (Ψ0 of the discrete potential; the continuous
     one starts from Ψ0 = 0, the Gaussian centred in the middle of a symmetric box) and
     have the attributes ``epsilon``, ``sampling``, ``width``, ``tree_depth``,
-    ``min_leaf_fraction``, ``prune_fraction`` and ``num_threads``; they implement
+    ``min_leaf_fraction``, ``prune_fraction``, ``action_features`` and ``num_threads``
+    (:func:`check_action_features` validates the last but one); they implement
     ``_update`` (fitting through :meth:`_fit_tree`) and may extend ``_start``.
     """
 
@@ -74,20 +82,43 @@ class TreePolicyLearner(BatchLearner):
             "prune_fraction": self.prune_fraction,
         }
 
-    def _discrete_policy(self, n_actions: int) -> None:
+    def _discrete_policy(self, n_actions: int, action_columns: np.ndarray | None = None) -> None:
         self.potential = TreePotential(
-            n_actions, initial_value=self.initial_potential, **self._tree_settings()
+            n_actions,
+            initial_value=self.initial_potential,
+            action_columns=action_columns,
+            **self._tree_settings(),
         )
         self.family = GibbsFamily(self.epsilon, self.sampling)
+
+    def _action_columns(self, env: Any, n_actions: int) -> np.ndarray | None:
+        """The blocks of ``action_features`` for ``env`` (module docstring)."""
+        action_features = self.action_features
+        if action_features is None:
+            return None
+        if action_features == "env":
+            action_features = env.metadata.get("action_features")
+            if action_features is None:
+                raise ValueError(
+                    "invalid action_features 'env': the env names no action features in "
+                    "its metadata['action_features']; expected None or a list of columns"
+                )
+        width = int(np.prod(env.single_observation_space.shape))
+        return action_feature_columns(action_features, n_actions, width)
 
     def _continuous_policy(self, low: np.ndarray, high: np.ndarray) -> None:
         self.potential = VectorTreePotential(len(low), initial_value=0.0, **self._tree_settings())
         self.family = GaussianFamily(self.width, low, high, self.epsilon)
 
+    def _check_env(self, env: Any) -> None:
+        space = env.single_action_space
+        if isinstance(space, spaces.Discrete):
+            self._action_columns(env, int(space.n))
+
     def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:
         space = env.single_action_space
         if isinstance(space, spaces.Discrete) and space.start == 0:
-            self._discrete_policy(int(space.n))
+            self._discrete_policy(int(space.n), self._action_columns(env, int(space.n)))
         elif is_bounded_vector_box(space):
             self._continuous_policy(space.low.astype(np.float64), space.high.astype(np.float64))
         else:
@@ -129,7 +160,12 @@ class TreePolicyLearner(BatchLearner):
                 "action_high": self.family.high.tolist(),
                 "models": potential.model_strings(),
             }
-        return {"n_actions": potential.n_actions, "model": potential.model_string()}
+        columns = potential.action_columns
+        return {
+            "n_actions": potential.n_actions,
+            "action_columns": None if columns is None else columns.tolist(),
+            "model": potential.model_string(),
+        }
 
     def _restore(self, state: dict[str, Any]) -> None:
         if "models" in state:
@@ -139,5 +175,26 @@ class TreePolicyLearner(BatchLearner):
             )
             self.potential.load_model_strings(state["models"])
         else:
-            self._discrete_policy(int(state["n_actions"]))
+            columns = state.get("action_columns")
+            self._discrete_policy(
+                int(state["n_actions"]),
+                None if columns is None else np.array(columns, dtype=np.int64),
+            )
             self.potential.load_model_string(state["model"])
+
+
+def check_action_features(value: Any) -> str | list[list[int]] | None:
+    """``action_features`` as given, if it is None, ``"env"`` or a list of lists of ints
+    (the count and range are checked against the env when ``learn`` starts)."""
+    if value is None or value == "env":
+        return value
+    if isinstance(value, (list, tuple)) and all(
+        isinstance(block, (list, tuple))
+        and all(isinstance(c, (int, np.integer)) and not isinstance(c, bool) for c in block)
+        for block in value
+    ):
+        return [[int(c) for c in block] for block in value]
+    raise ValueError(
+        f"invalid action_features {value!r}: expected None, 'env' or a list of one list "
+        "of column indices per action"
+    )

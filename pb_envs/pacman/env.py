@@ -17,7 +17,12 @@ from pb_core.scoring import GAME_SCORE
 from pb_envs.actions import check_action, validated_discrete_actions
 from pb_envs.autoreset import checked_autoreset_mode, checked_reset_mask
 from pb_envs.pacman.ghosts import GhostController, ghost_controller
-from pb_envs.pacman.observations import OBS_TYPES, OBSERVERS, observation_space
+from pb_envs.pacman.observations import (
+    OBS_TYPES,
+    OBSERVERS,
+    observation_metadata,
+    observation_space,
+)
 from pb_envs.pacman.play import DECISIONS, action_masks, play
 from pb_envs.pacman.render import RENDER_FPS, PacManRenderer, RendersGameZero
 from pb_envs.pacman.state import LEVEL_TICKS, GameState
@@ -48,7 +53,9 @@ class PacManEnv(RendersGameZero, gym.Env[np.ndarray, np.int64]):
     UP/RIGHT/DOWN/LEFT whether it is legal and the scaled shortest-path distance through
     that first move to the nearest pill, power pill, non-edible ghost and edible ghost,
     then the remaining edible time and her heading (layout:
-    :mod:`pb_envs.pacman.observations`). ``obs_type="grid"``: ``Box(0, 1, (9, 31, 28),
+    :mod:`pb_envs.pacman.observations`). ``metadata["action_features"]`` names each
+    action's columns (a direction's block and heading bit; none for NEUTRAL), for
+    learners that read a state per action. ``obs_type="grid"``: ``Box(0, 1, (9, 31, 28),
     uint8)`` tile planes: walls, pills, power pills, Ms. Pac-Man, each ghost, edible
     ghosts.
 
@@ -107,7 +114,8 @@ class PacManEnv(RendersGameZero, gym.Env[np.ndarray, np.int64]):
 
     ## Version history
     - v0: first version, the simulator's rules of the spec (with step 4 as corrected:
-      the lair timers count down on the tick of a lost life too); ``info["life_lost"]``.
+      the lair timers count down on the tick of a lost life too); ``info["life_lost"]``;
+      ``metadata["action_features"]``.
     """
 
     metadata: ClassVar[dict[str, Any]] = {
@@ -128,6 +136,7 @@ class PacManEnv(RendersGameZero, gym.Env[np.ndarray, np.int64]):
         self.decision = check_choice("decision", decision, DECISIONS)
         self.ghosts = ghost_controller(ghosts)
         self.render_mode = render_mode
+        self.metadata = {**self.metadata, **observation_metadata(self.obs_type)}
         self.observation_space = observation_space(self.obs_type)
         self.action_space = spaces.Discrete(5)
         self._observe = OBSERVERS[self.obs_type]
@@ -190,7 +199,8 @@ class PacManVectorEnv(VectorEnv):
     keys as arrays, each with its ``_key`` mask (every row): on a step, ``goal_reached``
     is True in the rows that cleared the level on that step, ``life_lost`` in the rows
     that lost a life on it (False in rows that did not play). ``metadata`` carries the
-    single env's ``episode_scoring`` and the instance's ``autoreset_mode``.
+    single env's ``episode_scoring`` and ``action_features`` and the instance's
+    ``autoreset_mode``.
 
     ## Autoreset
     ``autoreset_mode``, a :class:`gymnasium.vector.AutoresetMode` or its value:
@@ -247,7 +257,11 @@ class PacManVectorEnv(VectorEnv):
         self.decision = check_choice("decision", decision, DECISIONS)
         self.ghosts = ghost_controller(ghosts)
         self.autoreset_mode = checked_autoreset_mode(autoreset_mode)
-        self.metadata = {**self.metadata, "autoreset_mode": self.autoreset_mode}
+        self.metadata = {
+            **self.metadata,
+            "autoreset_mode": self.autoreset_mode,
+            **observation_metadata(self.obs_type),
+        }
         self._freezes = self.autoreset_mode is AutoresetMode.DISABLED
         self.max_episode_steps = max_episode_steps
         self.render_mode = render_mode

@@ -18,6 +18,10 @@ move is illegal or there is no such target. Then:
     21..24  her current heading, one-hot over UP, RIGHT, DOWN, LEFT (all 0 when she
             stands still), since NEUTRAL means "keep going"
 
+The blocks are what a learner may read per action (``metadata["action_features"]`` of
+the envs with ``obs_type="features"``, :data:`ACTION_FEATURES`): for the move d, its
+block of 5 and its heading bit ``21 + d``; NEUTRAL (4) has none, an empty list.
+
 ``grid``, uint8 planes of 31 x 28 tiles in {0, 1}, shape ``(9, 31, 28)``: 0 walls,
 1 pills, 2 power pills, 3 Ms. Pac-Man, 4-7 Blinky, Pinky, Inky and Sue (outside the
 lair), 8 edible ghosts. A character is drawn on the tile whose centre is nearest to its
@@ -37,6 +41,8 @@ from pb_envs.pacman.state import EDIBLE_TIME, N_GHOSTS, GameState
 OBS_TYPES = ("features", "grid")
 N_FEATURES = 25
 GRID_PLANES = 9
+ACTION_FEATURES = [[*range(5 * d, 5 * d + 5), 21 + d] for d in range(4)] + [[]]
+"""The feature columns about each action UP, RIGHT, DOWN, LEFT, NEUTRAL (module docstring)."""
 
 
 def observation_space(obs_type: str) -> spaces.Box:
@@ -44,6 +50,14 @@ def observation_space(obs_type: str) -> spaces.Box:
     if obs_type == "features":
         return spaces.Box(0.0, 1.0, (N_FEATURES,), dtype=np.float32)
     return spaces.Box(0, 1, (GRID_PLANES, ROWS, COLUMNS), dtype=np.uint8)
+
+
+def observation_metadata(obs_type: str) -> dict:
+    """What the envs of ``obs_type`` add to their ``metadata``: ``"action_features"``
+    (a fresh copy of :data:`ACTION_FEATURES`) for ``"features"``, nothing for ``"grid"``."""
+    if obs_type == "features":
+        return {"action_features": [list(block) for block in ACTION_FEATURES]}
+    return {}
 
 
 @functools.cache
