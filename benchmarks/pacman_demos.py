@@ -9,7 +9,10 @@ The learners run on ``PacMan-PB-v0`` with the paper's features, ``decision="junc
   (``demos.SHIPPED_DEMOS``, replayed into junction steps) in Pool_best (section 3.5);
 - ``nppg``: NPPG has no tuned Pac-Man setting (the paper gives none either): its
   constructor defaults (η = 0.1, ε = 0.2, Gibbs draws) with ``stationary_rate`` 1, every
-  step an example (a game has no burn-in from a start distribution).
+  step an example (a game has no burn-in from a start distribution);
+- ``policyboost_af``, ``policyboost_demo_af``: the first two with
+  ``action_features="env"``, the trees' rows led by each move's own block of features
+  (:mod:`agents.potential`).
 
 Each runs for ``--seeds`` seeds, up to ``--iterations`` iterations or until the run has
 used ``--minutes`` of wall time (the issue: "as many iterations as fit in about 20
@@ -22,7 +25,7 @@ above the greedy controller. Finished runs are lines of the JSONL file ``--out``
 already there are not run again, so a killed run resumes.
 
     python benchmarks/pacman_demos.py [--seeds 3] [--minutes 20] [--iterations 1000]
-        [--workers 2] [--out pacman_demos.jsonl]
+        [--workers 2] [--learners LABEL ...] [--out pacman_demos.jsonl]
 """
 
 from __future__ import annotations
@@ -50,6 +53,8 @@ LEARNERS = {  # label: (learner, parameters, with the shipped demonstrations)
     "policyboost": ("policyboost", {}, False),
     "policyboost_demo": ("policyboost", {}, True),
     "nppg": ("nppg", {"stationary_rate": 1.0}, False),
+    "policyboost_af": ("policyboost", {"action_features": "env"}, False),
+    "policyboost_demo_af": ("policyboost", {"action_features": "env"}, True),
 }
 CONTROLLER_NAMES = ("random", "greedy", "starter")
 CURVE = (1, 5, 10, 20, 30, 50, 75, 100, 150, 200)
@@ -91,6 +96,7 @@ def main() -> None:
     parser.add_argument("--minutes", type=float, default=20.0, help="wall-time budget per run")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--games", type=int, default=200, help="games per controller")
+    parser.add_argument("--learners", nargs="+", choices=list(LEARNERS), default=list(LEARNERS))
     parser.add_argument("--out", default="pacman_demos.jsonl")
     args = parser.parse_args()
     os.environ.setdefault("OMP_NUM_THREADS", "1")
@@ -100,7 +106,7 @@ def main() -> None:
         with open(args.out) as lines:
             done = [json.loads(line) for line in lines if line.strip()]
     have = {(r["label"], r["seed"]) for r in done}
-    todo = [(lb, s) for lb in LEARNERS for s in range(args.seeds) if (lb, s) not in have]
+    todo = [(lb, s) for lb in args.learners for s in range(args.seeds) if (lb, s) not in have]
     with ProcessPoolExecutor(args.workers) as pool:
         futures = [
             pool.submit(learning_run, label, seed, args.iterations, args.minutes)
@@ -149,6 +155,15 @@ def main() -> None:
             ("both above the greedy controller",
              min(finals["policyboost"], finals["policyboost_demo"]) > greedy),
         ]
+        if {"policyboost_af", "policyboost_demo_af"} <= set(finals):
+            checks += [
+                ("with action features, PolicyBoost_demo above the demos' mean",
+                 finals["policyboost_demo_af"] > demo_mean),
+                ("with action features, PolicyBoost_demo above PolicyBoost",
+                 finals["policyboost_demo_af"] > finals["policyboost_af"]),
+                ("with action features, both above the greedy controller",
+                 min(finals["policyboost_af"], finals["policyboost_demo_af"]) > greedy),
+            ]
         for claim, holds in checks:
             print(f"  {claim}: {'yes' if holds else 'no'}")
 
