@@ -33,9 +33,9 @@ def test_paper_profile_cells_per_figure(paper):
     counts = Counter(cell.config["figure"] for cell in paper)
     # fig1: 7 rates, fig2: 5 depths, fig3: 5 pool pairs, on 2 envs x 10 seeds; fig4: 8
     # learner rows x 3 envs x 10 seeds + 5 controllers + 3 optima; fig5: 3 rows x 10 seeds;
-    # fig6: 5 rows x 5 seeds + 2 controllers; fig7: 3 rows x 5 seeds + 3 controllers.
+    # fig6: 5 rows x 5 seeds + 2 controllers; fig7: 5 rows x 5 seeds + 3 controllers.
     assert counts == {"fig1": 140, "fig2": 100, "fig3": 100, "fig4": 248, "fig5": 30,
-                      "fig6": 27, "fig7": 18}
+                      "fig6": 27, "fig7": 28}
 
 
 def test_paper_budgets_and_seeds(paper):
@@ -117,7 +117,9 @@ def test_fig5_records_expected_reward_and_fig7_the_demonstrations(paper):
     fig7 = [c.config for c in paper if c.config["figure"] == "fig7"]
     assert all(c["env_kwargs"] == {"decision": "junction"} for c in fig7)
     demo = [c for c in fig7 if c["demonstrations"] == "shipped"]
-    assert len(demo) == 5 and {c["label"] for c in demo} == {"PolicyBoost_demo"}
+    assert len(demo) == 10 and {c["label"] for c in demo} == {
+        "PolicyBoost_demo", "PolicyBoost_demo (action features)"
+    }
 
 
 def test_a_config_change_changes_the_hash_and_nothing_else(tmp_path):
@@ -157,9 +159,9 @@ def test_a_config_change_changes_the_hash_and_nothing_else(tmp_path):
          ["fig4.toml", "controllers[2].controller", "'hover'", "velocity-sign"]),
         ("fig7.toml", 'label = "NPPG"\nlearner = "nppg"',
          'label = "NPPG"\nlearner = "nppg"\ndemonstrations = "shipped"',
-         ["fig7.toml", "learners[2].demonstrations", "nppg takes none"]),
+         ["fig7.toml", "learners[4].demonstrations", "nppg takes none"]),
         ("fig7.toml", 'label = "NPPG"', 'label = "NPPG"\nprotocol = "authors"',
-         ["fig7.toml", "learners[2].protocol", "no fixed start"]),
+         ["fig7.toml", "learners[4].protocol", "no fixed start"]),
         ("fig6.toml", 'label = "PolicyBoost (authors)"', 'label = "PolicyBoost (authors)"\n'
          'demonstrations = "shipped"', ["fig6.toml", "learners[1].demonstrations", "PacMan-PB-v0"]),
         ("fig5.toml", "[profiles.smoke]", "[profiles.fast]\nseeds = 1\n[profiles.smoke]",

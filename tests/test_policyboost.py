@@ -427,6 +427,10 @@ def test_the_named_configurations_are_what_the_paper_and_the_authors_ran():
     assert authors.prune_fraction == pytest.approx(1 / 3)
     # The constructor's defaults are the default configuration.
     assert agents.make("policyboost", config="default").get_params() == PolicyBoost().get_params()
+    # The default reading the env's action blocks (Ms. Pac-Man), nothing else changed.
+    assert agents.make("policyboost", config="action_features").get_params() == {
+        **PolicyBoost().get_params(), "action_features": "env",
+    }
     # One configuration for every discrete domain (the paper's claim); the continuous
     # policy of the helicopter has its own leaves and pools (its table, pinned here).
     for config in available("policyboost"):
