@@ -23,7 +23,7 @@ Part 2, the training curves: the mean steps of the sampled trajectories at itera
 Part 3, policy evaluation cost: Ψ for 50 states × all actions against the number of
 trees of the final potential.
 
-    python benchmarks/policyboost_speed.py [--seeds 5] [--configs authors default ...]
+    python benchmarks/policyboost_speed.py [--seeds 5] [--configs paper authors default]
 """
 
 from __future__ import annotations
@@ -49,6 +49,9 @@ GOALS = {  # env id: (iteration, the most mean steps the authors' configuration 
     "Acrobot-PB-v0": (20, 150),
     "CorridorWorld-PB-v0": (10, 26),
 }
+CLASSIC_CONFIGS = ["paper", "authors", "default"]
+"""The configurations these experiments run by default (``action_features`` reads blocks
+of features that the classic envs do not have)."""
 CURVE = (5, 10, 12, 15, 20, 50, 100)
 ITERATIONS = 100
 
@@ -79,7 +82,8 @@ def evaluation_cost(learner: agents.Learner, env_id: str, tree_counts: tuple[int
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=5)
-    parser.add_argument("--configs", nargs="+", default=list(available("policyboost")))
+    parser.add_argument("--configs", nargs="+", choices=available("policyboost"),
+                        default=CLASSIC_CONFIGS)
     args = parser.parse_args()
 
     print("Part 1: the authors' experiments, seed 0, fixed start, 100 iterations")
