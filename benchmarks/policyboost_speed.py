@@ -4,8 +4,9 @@ training curves next to the anchors their code reached.
 The experiments are the authors' (``fixed_start=True``: one start state per run, drawn
 from the seed): 100 iterations × 50 trajectories on Mountain Car and Acrobot (horizon
 2000), 100 × 30 on Corridor World (horizon 200), on a DISABLED-autoreset vector env
-(what the learners build). Each named configuration of ``agents/configs/policyboost.toml``
-runs each experiment for ``--seeds`` seeds.
+(what the learners build). Each of the named configurations ``--configs`` of
+``agents/configs/policyboost.toml`` (paper, authors and default unless told) runs each
+experiment for ``--seeds`` seeds.
 
 Part 1, speed (seed 0): wall time, env steps, the split sampling / labels / fit, and the
 ratio to the authors' Java + WEKA run, measured back to back on a machine like this one
