@@ -24,6 +24,11 @@ Part 2, the training curves: the mean steps of the sampled trajectories at itera
 Part 3, policy evaluation cost: Ψ for 50 states × all actions against the number of
 trees of the final potential.
 
+Part 4, LightGBM's floor: one fit as the learner makes it (:func:`agents.potential.fit_one_tree`
+with the default configuration's tree settings, no pruning) on random rows of each env's
+width, the median of 20, and 100 such fits against the 10x goal's whole budget (the
+Java run's seconds / 10): the part of the goal that no sampler can buy back.
+
     python benchmarks/policyboost_speed.py [--seeds 5] [--configs paper authors default]
 """
 
@@ -39,6 +44,7 @@ from gymnasium.vector import AutoresetMode
 import agents
 import pb_envs  # noqa: F401  (registers the env ids)
 from agents.configs import available
+from agents.potential import TreePotential, fit_one_tree
 
 EXPERIMENTS = {  # env id: (m, seconds of the authors' Java + WEKA run on this kind of machine)
     "MountainCar-PB-v0": (50, 61.3),
@@ -133,6 +139,39 @@ def main() -> None:
         costs = evaluation_cost(learner, env_id, tree_counts)
         cells = "".join(f"{costs[k]:>12.1f}" if k in costs else f"{'-':>12}" for k in tree_counts)
         print(f"{config:<9}{env_id:<22}{cells}")
+    print_fit_floor()
+
+
+def fit_floor(width: int, rows: int, noise: bool, repeats: int = 20) -> float:
+    """Seconds of one learner fit on ``rows`` random rows of ``width`` state features
+    and 3 actions, the median of ``repeats`` (module docstring, Part 4): labels that one
+    split fits (the fixed cost of a fit), or noise (a tree of the most leaves)."""
+    rng = np.random.default_rng(0)
+    potential = TreePotential(3, **agents.make("policyboost")._tree_settings())
+    inputs = potential.features(rng.random((rows, width)), rng.integers(0, 3, rows))
+    labels = rng.normal(size=rows) if noise else np.where(inputs[:, 0] > 0.5, 1.0, -1.0)
+    params = potential.tree_params(labels, 1.0, seed=0)
+    times = []
+    for _ in range(repeats):
+        clock = time.perf_counter()
+        fit_one_tree(inputs, labels, params, [inputs.shape[1] - 1])
+        times.append(time.perf_counter() - clock)
+    return float(np.median(times))
+
+
+def print_fit_floor() -> None:
+    print("\nPart 4: LightGBM's floor, ms per fit (median of 20) on labels one split fits "
+          "and on noise, and 100 one-split fits against the 10x goal's budget (Java s / 10)")
+    print(f"{'env':<22}{'rows':>8}{'one split':>11}{'noise':>9}{'100 fits s':>12}"
+          f"{'budget s':>10}{'share':>8}")
+    widths = {"MountainCar-PB-v0": 2, "Acrobot-PB-v0": 4, "CorridorWorld-PB-v0": 1}
+    for env_id, (_, java) in EXPERIMENTS.items():
+        for rows in (1_000, 10_000):
+            floor = fit_floor(widths[env_id], rows, noise=False)
+            noise = fit_floor(widths[env_id], rows, noise=True)
+            print(f"{env_id:<22}{rows:>8,}{floor * 1e3:>11.2f}{noise * 1e3:>9.2f}"
+                  f"{floor * ITERATIONS:>12.2f}{java / 10:>10.2f}"
+                  f"{floor * ITERATIONS / (java / 10):>7.0%}")
 
 
 if __name__ == "__main__":
