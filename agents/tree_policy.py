@@ -175,12 +175,25 @@ class TreePolicyLearner(BatchLearner):
             )
             self.potential.load_model_strings(state["models"])
         else:
+            n_actions = int(state["n_actions"])
             columns = state.get("action_columns")
-            self._discrete_policy(
-                int(state["n_actions"]),
-                None if columns is None else np.array(columns, dtype=np.int64),
-            )
+            if columns is not None:
+                columns = self._saved_columns(columns, n_actions)
+            self._discrete_policy(n_actions, columns)
             self.potential.load_model_string(state["model"])
+
+    def _saved_columns(self, columns: Any, n_actions: int) -> np.ndarray:
+        """A learner file's ``action_columns``: one row of column indices (-1: none) per
+        action, within the saved observation's width."""
+        width = int(np.prod(self._trained(self.observation_shape)))
+        array = np.asarray(columns)
+        if (array.ndim != 2 or len(array) != n_actions or array.dtype.kind not in "iu"
+                or (array < -1).any() or (array >= width).any()):
+            raise ValueError(
+                f"invalid learner file state action_columns {columns!r}: expected {n_actions} "
+                f"rows of column indices in [-1, {width})"
+            )
+        return array.astype(np.int64)
 
 
 def check_action_features(value: Any) -> str | list[list[int]] | None:

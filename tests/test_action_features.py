@@ -1,6 +1,8 @@
 """Action features: each action's block of state columns prepended to the tree rows
 (``agents.potential``, ``agents.tree_policy``), and Ms. Pac-Man's declaration of them."""
 
+import json
+
 import gymnasium as gym
 import lightgbm as lgb
 import numpy as np
@@ -98,6 +100,20 @@ def test_a_learner_reads_the_env_blocks_and_saves_them(tmp_path):
         loaded.behaviour_probabilities(observations),
         learner.behaviour_probabilities(observations),
     )
+
+
+def test_a_learner_file_with_bad_action_columns_is_refused(tmp_path):
+    env = gym.make_vec(pb_envs.PACMAN_ID, num_envs=2, decision="junction",
+                       autoreset_mode=AutoresetMode.DISABLED)
+    learner = agents.make("policyboost", action_features="env", n_trajectories=2)
+    learner.learn(env, 1, seed=0)
+    path = tmp_path / "learner.json"
+    learner.save(path)
+    document = json.loads(path.read_text())
+    document["state"]["action_columns"][1][0] = 25  # past the 25 features
+    path.write_text(json.dumps(document))
+    with pytest.raises(ValueError, match=r"action_columns .* column indices in \[-1, 25\)"):
+        agents.load(path)
 
 
 @pytest.mark.parametrize("learner", ["policyboost", "nppg"])
