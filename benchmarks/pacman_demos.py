@@ -57,7 +57,7 @@ LEARNERS = {  # label: (learner, parameters, with the shipped demonstrations)
     "policyboost_demo_af": ("policyboost", {"action_features": "env"}, True),
 }
 CONTROLLER_NAMES = ("random", "greedy", "starter")
-CURVE = (1, 5, 10, 20, 30, 50, 75, 100, 150, 200)
+CURVE = (1, 5, 10, 20, 30, 50, 75, 100, 150, 200, 300, 400, 500)
 M = 50
 
 
@@ -131,8 +131,8 @@ def main() -> None:
     longest = max((len(r["curve"]) for rs in runs.values() for r in rs), default=0)
     points = [i for i in CURVE if i <= longest]
     print("\nmean score of the sampled games, median over seeds (m = 50, junction decisions)")
-    print(f"{'learner':<18}" + "".join(f"{'it ' + str(i):>9}" for i in points)
-          + f"{'last':>9}{'its':>6}{'s/run':>8}")
+    print(f"{'learner':<21}" + "".join(f"{'it ' + str(i):>9}" for i in points)
+          + f"{'last':>9}{'its':>6}{'s/run':>8}{'seeds':>7}")
     finals = {}
     for label, rs in runs.items():
         if not rs:
@@ -142,9 +142,9 @@ def main() -> None:
             values = [r["curve"][i - 1] for r in rs if len(r["curve"]) >= i]
             cells.append(f"{np.median(values):9.0f}" if len(values) == len(rs) else f"{'-':>9}")
         finals[label] = float(np.median([np.mean(r["curve"][-5:]) for r in rs]))
-        print(f"{label:<18}" + "".join(cells) + f"{finals[label]:9.0f}"
+        print(f"{label:<21}" + "".join(cells) + f"{finals[label]:9.0f}"
               f"{np.median([len(r['curve']) for r in rs]):6.0f}"
-              f"{np.median([r['seconds'] for r in rs]):8.0f}")
+              f"{np.median([r['seconds'] for r in rs]):8.0f}{len(rs):7d}")
     print("\n'last' is the mean of each run's last 5 iterations, median over seeds.")
     if {"policyboost", "policyboost_demo"} <= set(finals):
         demo_mean, greedy = float(np.mean(demo_scores)), references["greedy"]
