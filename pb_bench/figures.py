@@ -85,6 +85,8 @@ LEARNER_COLOURS = {
     ("policyboost", "authors", False): "#1b2f6b",
     ("policyboost", "default", True): "#cc78bc",
     ("policyboost", None, True): "#cc78bc",
+    ("policyboost", "action_features", False): "#17becf",
+    ("policyboost", "action_features", True): "#d55e00",
     ("nppg", "tuned", False): "#de8f05",
     ("nppg", None, False): "#de8f05",
     ("nppg", "authors", False): "#9c5b00",
