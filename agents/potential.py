@@ -169,7 +169,8 @@ def action_feature_columns(action_features: list, n_actions: int, state_width: i
     """The ``(n_actions, k)`` int array of each action's block columns (-1: none), from
     a list of one list of column indices per action, the non-empty ones of one length
     k >= 1 (module docstring); a ValueError naming what is wrong otherwise."""
-    if not isinstance(action_features, (list, tuple)) or len(action_features) != n_actions:
+    if (not isinstance(action_features, (list, tuple)) or len(action_features) != n_actions
+            or not all(isinstance(block, (list, tuple)) for block in action_features)):
         raise ValueError(
             f"invalid action_features {action_features!r}: expected a list of {n_actions} "
             "lists of column indices, one per action"

@@ -148,3 +148,11 @@ def test_action_features_that_do_not_fit_the_env_are_refused_when_learning_start
     with pytest.raises(ValueError, match=message):
         learner.learn(env, 1, seed=0)
     assert learner.potential is None and learner.observation_shape is None
+
+
+def test_an_env_naming_malformed_action_features_is_refused():
+    env = gym.make_vec("CorridorWorld-PB-v0", num_envs=2)
+    env.metadata = {**env.metadata, "action_features": [[0], 1]}
+    learner = agents.make("policyboost", action_features="env", n_trajectories=2)
+    with pytest.raises(ValueError, match="expected a list of 2 lists of column indices"):
+        learner.learn(env, 1, seed=0)
