@@ -423,7 +423,7 @@ def test_the_named_configurations_are_what_the_paper_and_the_authors_ran():
     assert (authors.objective, authors.sampling, authors.epsilon, authors.label_scaling) == (
         "ranking", "greedy", 0.0, "max_abs"
     )
-    assert authors.min_leaf_fraction == 0.005
+    assert authors.min_leaf_fraction == 0.001
     assert authors.prune_fraction == pytest.approx(1 / 3)
     # The constructor's defaults are the default configuration.
     assert agents.make("policyboost", config="default").get_params() == PolicyBoost().get_params()
