@@ -1,10 +1,11 @@
 """PolicyBoost's ablation study: which choices make it strong, under the paper's protocol.
 
-Every variant is a set of PolicyBoost constructor arguments over the paper's defaults
-(η = 1, depth 100, pools 10/10, m = 50). Each runs ``--iterations`` iterations on
+Every variant is one of PolicyBoost's named configurations
+(``agents/configs/policyboost.toml``) with some of its arguments changed (η = 1, depth
+100, pools 10/10 unless changed; m = 50). Each runs ``--iterations`` iterations on
 Corridor World, Mountain Car and Acrobot under the paper's protocol (a fresh start state
-every episode), for ``--seeds`` seeds. At iterations 20, 50 and the last it records
-two figures, each the median over seeds and printed as a ratio to the computed optimum
+every episode), for ``--seeds`` seeds. At iterations 20, 50 and the last it records two
+figures, each the median over seeds and printed as a ratio to the computed optimum
 of ``pb_envs.reference``:
 
 - ``sampled``: the mean steps of the m trajectories sampled at that iteration (the
@@ -15,12 +16,13 @@ of ``pb_envs.reference``:
 
 The evaluation runs in the training callback; acting never touches a training stream,
 so it does not change the runs. Runs go to ``--workers`` processes (LightGBM runs one
-thread in each). ``--out FILE`` appends every run's numbers to a JSON-lines file as it
-ends, and a rerun with the same file skips the runs it already holds, so a long study
-can be stopped and resumed.
+thread in each). ``--out FILE`` appends every run's numbers and the learner's
+parameters to a JSON-lines file as it ends, and a rerun with the same file skips the
+runs it already holds with today's parameters, so a long study can be stopped and
+resumed.
 
     python benchmarks/policyboost_study.py [--seeds 5] [--iterations 100] [--workers 2]
-        [--variants authors gibbs-ranking ...] [--envs ...] [--out study.json]
+        [--variants default "default pools 10/1" ...] [--envs ...] [--out study.json]
 """
 
 from __future__ import annotations
@@ -38,29 +40,25 @@ import pb_envs
 from agents.episodes import run_episodes
 from pb_envs.reference import optimal_steps
 
-AUTHORS = {"objective": "ranking", "sampling": "greedy", "epsilon": 0.0}
-GIBBS_MEAN = {"objective": "centralised", "baseline": "mean", "sampling": "gibbs"}
-VARIANTS: dict[str, dict] = {  # the fast ones first: runs that stay near 2,000 steps are slow
-    "authors": AUTHORS,
-    "authors ε=0.05": {**AUTHORS, "epsilon": 0.05},
-    "authors ε=0.1": {**AUTHORS, "epsilon": 0.1},
-    "authors prune 1/3": {**AUTHORS, "prune_fraction": 1 / 3},
-    "authors ε=0.05 prune 1/3": {**AUTHORS, "epsilon": 0.05, "prune_fraction": 1 / 3},
-    "authors running max": {**AUTHORS, "label_scaling": "running_max"},
-    "authors leaf 0.002": {**AUTHORS, "min_leaf_fraction": 0.002},
-    "authors leaf 0.001": {**AUTHORS, "min_leaf_fraction": 0.001},
-    "authors prune leaf 0.002": {**AUTHORS, "prune_fraction": 1 / 3, "min_leaf_fraction": 0.002},
-    "authors prune leaf 0.001": {**AUTHORS, "prune_fraction": 1 / 3, "min_leaf_fraction": 0.001},
-    "authors ε=0.05 prune leaf 0.002": {
-        **AUTHORS, "epsilon": 0.05, "prune_fraction": 1 / 3, "min_leaf_fraction": 0.002
-    },
-    "gibbs ranking": {"objective": "ranking", "sampling": "gibbs"},
-    "gibbs mean": GIBBS_MEAN,
-    "gibbs mean running max": {**GIBBS_MEAN, "label_scaling": "running_max"},
-    "gibbs mean prune 1/3": {**GIBBS_MEAN, "prune_fraction": 1 / 3},
-    "greedy mean": {**GIBBS_MEAN, "sampling": "greedy"},
-    "gibbs importance": {"objective": "centralised", "baseline": "importance"},
-    "paper": {"objective": "centralised", "baseline": "importance", "label_scaling": "none"},
+CENTRALISED_MEAN = {"objective": "centralised", "baseline": "mean"}
+VARIANTS: dict[str, tuple[str, dict]] = {  # name: (named configuration, its overrides)
+    "default": ("default", {}),
+    "authors": ("authors", {}),
+    "paper": ("paper", {}),
+    "default ε=0.05": ("default", {"epsilon": 0.05}),
+    "default ε=0.1": ("default", {"epsilon": 0.1}),
+    "default leaf 0.005": ("default", {"min_leaf_fraction": 0.005}),
+    "default leaf 0.001": ("default", {"min_leaf_fraction": 0.001}),
+    "default running max": ("default", {"label_scaling": "running_max"}),
+    "default prune 1/3": ("default", {"prune_fraction": 1 / 3}),
+    "default pools 10/1": ("default", {"pool_uniform": 1}),
+    "default pools 10/1 leaf 0.001": ("default", {"pool_uniform": 1, "min_leaf_fraction": 0.001}),
+    "authors ε=0.05": ("authors", {"epsilon": 0.05}),
+    "gibbs ranking": ("default", {"sampling": "gibbs"}),
+    "gibbs mean": ("default", {**CENTRALISED_MEAN, "sampling": "gibbs"}),
+    "greedy mean": ("default", CENTRALISED_MEAN),
+    "gibbs importance": ("default", {"objective": "centralised", "baseline": "importance",
+                                     "sampling": "gibbs"}),
 }
 POINTS = (20, 50)
 
@@ -72,6 +70,11 @@ def greedy_steps(learner: agents.Learner, env_id: str) -> float:
         env, lambda obs, rows: (learner.act(obs, deterministic=True), None, None), 200, seed=0
     )
     return float(np.mean([t.headline for t in episodes]))
+
+
+def make_variant(variant: str) -> agents.Learner:
+    config, overrides = VARIANTS[variant]
+    return agents.make("policyboost", config=config, **overrides)
 
 
 def curve_points(iterations: int) -> list[int]:
@@ -86,11 +89,11 @@ def run(variant: str, env_id: str, seed: int, iterations: int) -> dict:
         if record.iteration in points:
             greedy[record.iteration] = greedy_steps(learner, env_id)
 
-    learner = agents.make("policyboost", **VARIANTS[variant])
+    learner = make_variant(variant)
     clock = time.perf_counter()
     history = learner.learn(env_id, iterations, seed, callback=evaluate)
     return {
-        "variant": variant, "env": env_id, "seed": seed,
+        "variant": variant, "env": env_id, "seed": seed, "params": learner.get_params(),
         "sampled": {k: history[k - 1].mean_steps for k in points},
         "greedy": {k: greedy[k] for k in points},
         "seconds": time.perf_counter() - clock,
@@ -98,15 +101,18 @@ def run(variant: str, env_id: str, seed: int, iterations: int) -> dict:
 
 
 def _read_results(path: str, iterations: int) -> list[dict]:
-    """The runs a JSON-lines results file holds for this number of iterations."""
+    """The runs a JSON-lines results file holds for this number of iterations, with the
+    parameters their variant has today (a line of a variant since redefined is not one)."""
     try:
         with open(path) as stream:
             lines = [json.loads(line) for line in stream if line.strip()]
     except FileNotFoundError:
         return []
     results = []
+    params = {variant: make_variant(variant).get_params() for variant in VARIANTS}
     for line in lines:
-        if max(map(int, line["sampled"])) == iterations:
+        if (max(map(int, line["sampled"])) == iterations
+                and line.get("params") == params.get(line["variant"])):
             results.append({
                 **line,
                 "sampled": {int(k): v for k, v in line["sampled"].items()},
@@ -147,7 +153,7 @@ def main() -> None:
     for env_id in args.envs:
         optimum = optimal_steps(env_id)["mean"]
         print(f"\n{env_id} (optimum {optimum:.1f} steps)")
-        print(f"{'variant':<28}{header}{'s/run':>8}")
+        print(f"{'variant':<32}{header}{'s/run':>8}")
         for variant in args.variants:
             runs = [r for r in results if r["variant"] == variant and r["env"] == env_id]
             cells = ""
@@ -156,7 +162,7 @@ def main() -> None:
                 greedy = np.median([r["greedy"][k] for r in runs]) / optimum
                 cells += f"{sampled:>7.2f}/{greedy:<6.2f}"
             seconds = np.median([r["seconds"] for r in runs])
-            print(f"{variant:<28}{cells}{seconds:>8.1f}", flush=True)
+            print(f"{variant:<32}{cells}{seconds:>8.1f}", flush=True)
     print(f"\nwall time {wall / 60:.1f} min on {args.workers} workers")
 
 
