@@ -146,26 +146,18 @@ def main() -> None:
               f"{np.median([len(r['curve']) for r in rs]):6.0f}"
               f"{np.median([r['seconds'] for r in rs]):8.0f}{len(rs):7d}")
     print("\n'last' is the mean of each run's last 5 iterations, median over seeds.")
-    if {"policyboost", "policyboost_demo"} <= set(finals):
-        demo_mean, greedy = float(np.mean(demo_scores)), references["greedy"]
+    demo_mean, greedy = float(np.mean(demo_scores)), references["greedy"]
+    for rows, plain, demo in (("", "policyboost", "policyboost_demo"),
+                              ("with action features, ", "policyboost_af", "policyboost_demo_af")):
+        if not {plain, demo} <= set(finals):
+            continue
         checks = [
-            ("PolicyBoost_demo above the demos' mean", finals["policyboost_demo"] > demo_mean),
-            ("PolicyBoost_demo above PolicyBoost",
-             finals["policyboost_demo"] > finals["policyboost"]),
-            ("both above the greedy controller",
-             min(finals["policyboost"], finals["policyboost_demo"]) > greedy),
+            ("PolicyBoost_demo above the demos' mean", finals[demo] > demo_mean),
+            ("PolicyBoost_demo above PolicyBoost", finals[demo] > finals[plain]),
+            ("both above the greedy controller", min(finals[plain], finals[demo]) > greedy),
         ]
-        if {"policyboost_af", "policyboost_demo_af"} <= set(finals):
-            checks += [
-                ("with action features, PolicyBoost_demo above the demos' mean",
-                 finals["policyboost_demo_af"] > demo_mean),
-                ("with action features, PolicyBoost_demo above PolicyBoost",
-                 finals["policyboost_demo_af"] > finals["policyboost_af"]),
-                ("with action features, both above the greedy controller",
-                 min(finals["policyboost_af"], finals["policyboost_demo_af"]) > greedy),
-            ]
         for claim, holds in checks:
-            print(f"  {claim}: {'yes' if holds else 'no'}")
+            print(f"  {rows}{claim}: {'yes' if holds else 'no'}")
 
 
 if __name__ == "__main__":

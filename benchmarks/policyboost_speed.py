@@ -167,11 +167,11 @@ def print_fit_floor() -> None:
           "and on noise, and 100 one-split fits against the 10x goal's budget (Java s / 10)")
     print(f"{'env':<22}{'rows':>8}{'one split':>11}{'noise':>9}{'100 fits s':>12}"
           f"{'budget s':>10}{'share':>8}")
-    widths = {"MountainCar-PB-v0": 2, "Acrobot-PB-v0": 4, "CorridorWorld-PB-v0": 1}
     for env_id, (_, java) in EXPERIMENTS.items():
+        width = gym.make(env_id).observation_space.shape[0]
         for rows in (1_000, 10_000):
-            floor = fit_floor(widths[env_id], rows, noise=False)
-            noise = fit_floor(widths[env_id], rows, noise=True)
+            floor = fit_floor(width, rows, noise=False)
+            noise = fit_floor(width, rows, noise=True)
             print(f"{env_id:<22}{rows:>8,}{floor * 1e3:>11.2f}{noise * 1e3:>9.2f}"
                   f"{floor * ITERATIONS:>12.2f}{java / 10:>10.2f}"
                   f"{floor * ITERATIONS / (java / 10):>7.0%}")
