@@ -18,7 +18,9 @@ replaced by that leaf when the leaf's error is not larger. That is REPTree's rul
 (``errorTree >= holdOutError``): a tie prunes, fewer nodes for the same error. A node that
 no pruning example reaches has error 0 either way and is pruned too: as in REPTree, the
 held-out data give no evidence for its split. So an empty pruning set prunes the tree to
-its root, and a one-leaf tree is returned as it is.
+its root, and a one-leaf tree is returned as it is. The pass is compiled (numba), and it
+sums each node's errors as ``np.sum`` would, pairwise and bit for bit, so its decisions,
+near-ties included, are those of the numpy loop it replaced.
 
 Scale. The labels are those the tree was fitted to (the gradient labels of h_t), and the
 tree's outputs are η·h (LightGBM shrinks the leaves by the learning rate), so the errors
@@ -160,41 +162,94 @@ def _leaves_of_rows(
     return leaves
 
 
-def _preorder(left_child: np.ndarray, right_child: np.ndarray) -> list[int]:
-    """The internal nodes, each before its children (iterative: trees may be deep)."""
-    order, stack = [], [0]
-    while stack:
-        node = stack.pop()
-        order.append(node)
-        stack.extend(child for child in (right_child[node], left_child[node]) if child >= 0)
-    return order
-
-
 def _pruned_nodes(tree, internal_value, leaf_of_row, targets) -> np.ndarray:
     """Whether each internal node is made a leaf, by REPTree's rule (module docstring).
 
-    ``prediction`` is every example's output under the tree pruned so far, and a node's
-    examples are those of its children.
+    A node's examples are those of its left child followed by those of its right child,
+    a leaf's in ``np.argsort`` order; laid out leaf by leaf from left to right, every
+    node's examples are one contiguous range, over which :func:`_prune` sums the errors.
     """
     n_leaves = len(tree.leaf_value)
-    prediction = tree.leaf_value[leaf_of_row]
-    by_leaf = np.argsort(leaf_of_row)
-    rows_of_leaf = np.split(by_leaf, np.cumsum(np.bincount(leaf_of_row, minlength=n_leaves))[:-1])
-    rows_of_node = {}
-    pruned = np.zeros(len(tree.left_child), dtype=bool)
-    for node in reversed(_preorder(tree.left_child, tree.right_child)):
-        parts = [
-            rows_of_node.pop(child) if child >= 0 else rows_of_leaf[~child]
-            for child in (tree.left_child[node], tree.right_child[node])
-        ]
-        rows = np.concatenate(parts)
-        reached = targets[rows]
-        subtree_error = np.sum((reached - prediction[rows]) ** 2)
-        leaf_error = np.sum((reached - internal_value[node]) ** 2)
+    leaf_start = np.zeros(n_leaves + 1, dtype=np.int64)
+    np.cumsum(np.bincount(leaf_of_row, minlength=n_leaves), out=leaf_start[1:])
+    return _prune(
+        tree.left_child, tree.right_child, tree.leaf_value, internal_value,
+        np.argsort(leaf_of_row), leaf_start, targets,
+    )  # fmt: skip
+
+
+@numba.njit(cache=True)
+def _pairwise_sum(values, start, n):
+    """``np.sum(values[start:start + n])`` bit for bit: numpy's pairwise summation of a
+    contiguous float64 array (eight accumulators in blocks up to 128, halves above)."""
+    if n < 8:
+        total = 0.0
+        for i in range(start, start + n):
+            total += values[i]
+        return total
+    if n <= 128:
+        r = values[start : start + 8].copy()
+        end = n - n % 8
+        for i in range(8, end, 8):
+            for j in range(8):
+                r[j] += values[start + i + j]
+        total = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]))
+        for i in range(end, n):
+            total += values[start + i]
+        return total
+    half = n // 2
+    half -= half % 8
+    return _pairwise_sum(values, start, half) + _pairwise_sum(values, start + half, n - half)
+
+
+@numba.njit(cache=True)
+def _prune(left_child, right_child, leaf_value, internal_value, by_leaf, leaf_start, targets):
+    """The flags of :func:`_pruned_nodes`: the nodes visited each after its children,
+    their squared errors summed as ``np.sum`` sums them."""
+    n_nodes, n_rows = len(left_child), len(by_leaf)
+    # Preorder, left child first, so the leaves come up from left to right and lay out
+    # their examples (target, prediction so far) in the order the nodes concatenate them.
+    order = np.empty(n_nodes, dtype=np.int64)
+    target = np.empty(n_rows, dtype=np.float64)
+    prediction = np.empty(n_rows, dtype=np.float64)
+    leaf_low = np.empty(len(leaf_value), dtype=np.int64)
+    stack = [0]
+    visited = filled = 0
+    while stack:
+        child = stack.pop()
+        if child >= 0:
+            order[visited] = child
+            visited += 1
+            stack.append(right_child[child])
+            stack.append(left_child[child])
+            continue
+        leaf = ~child
+        leaf_low[leaf] = filled
+        for k in range(leaf_start[leaf], leaf_start[leaf + 1]):
+            target[filled] = targets[by_leaf[k]]
+            prediction[filled] = leaf_value[leaf]
+            filled += 1
+    low = np.empty(n_nodes, dtype=np.int64)
+    high = np.empty(n_nodes, dtype=np.int64)
+    squares = np.empty(n_rows, dtype=np.float64)
+    pruned = np.zeros(n_nodes, dtype=np.bool_)
+    for node in order[::-1]:
+        left, right = left_child[node], right_child[node]
+        low[node] = low[left] if left >= 0 else leaf_low[~left]
+        if right >= 0:
+            high[node] = high[right]
+        else:
+            high[node] = leaf_low[~right] + leaf_start[~right + 1] - leaf_start[~right]
+        start, n = low[node], high[node] - low[node]
+        for k in range(start, start + n):
+            squares[k] = (target[k] - prediction[k]) ** 2
+        subtree_error = _pairwise_sum(squares, start, n)
+        for k in range(start, start + n):
+            squares[k] = (target[k] - internal_value[node]) ** 2
+        leaf_error = _pairwise_sum(squares, start, n)
         if leaf_error <= subtree_error:
             pruned[node] = True
-            prediction[rows] = internal_value[node]
-        rows_of_node[node] = rows
+            prediction[start : start + n] = internal_value[node]
     return pruned
 
 

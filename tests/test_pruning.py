@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from agents.forest import Forest, _parse_tree, _split_model_text
-from agents.pruning import _leaves_of_rows, backfit_model_text, prune_model_text
+from agents.pruning import _leaves_of_rows, _pairwise_sum, backfit_model_text, prune_model_text
 
 EFFECTS = np.array([0.0, 2.0, -1.0, 3.0])  # an action's effect on the label
 # The effects where x0 <= 0 and where x0 > 0. They do not cancel over the two sides: with
@@ -255,6 +255,18 @@ def test_the_pruned_tree_is_the_smallest_of_least_error(seed):
     assert pruned.squared_error(pruning_inputs, pruning_labels) == pytest.approx(least, rel=1e-12)
     assert pruned.n_leaves == smallest
     assert 1 < smallest < original.n_leaves  # neither the whole tree nor a stump
+
+
+def test_the_compiled_errors_are_numpys_sums_bit_for_bit():
+    """The pruner sums a node's squared errors as ``np.sum`` does, so the trees it prunes,
+    near-ties included, are those its earlier numpy version pruned (and the committed
+    ``authors`` results still reproduce)."""
+    rng = np.random.default_rng(12)
+    sizes = [*range(0, 300), *rng.integers(300, 100_000, 40)]
+    for n in sizes:
+        values = rng.random(int(n)) ** 2 * 10.0 ** rng.uniform(-6, 6)
+        padded = np.concatenate((rng.random(5), values, rng.random(3)))
+        assert _pairwise_sum(padded, 5, len(values)) == np.sum(values), n
 
 
 def test_pruning_the_last_splits_gives_the_tree_lightgbm_grows_with_fewer_leaves():
