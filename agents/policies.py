@@ -31,6 +31,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 
+import numba
 import numpy as np
 from gymnasium import spaces
 
@@ -173,15 +174,12 @@ class GibbsFamily(DiscreteFamily, DifferentiableFamily):
         n, n_actions = preferences.shape
         exploring = rng.random(n) < self.epsilon if self.epsilon > 0 else None
         random_actions = rng.integers(0, n_actions, size=n) if self.epsilon > 0 else None
-        top = preferences.max(axis=1, keepdims=True)
-        best = preferences == top
-        # The k-th maximiser of each row, k uniform among the row's maximisers.
-        pick = (rng.random(n) * best.sum(axis=1)).astype(np.int64)
-        actions = (np.cumsum(best, axis=1) > pick[:, None]).argmax(axis=1)
+        preferences = np.ascontiguousarray(preferences, dtype=np.float64)
+        actions, top = _greedy_actions(preferences, rng.random(n))
         if exploring is not None:
             actions = np.where(exploring, random_actions, actions)
         # π(a_t|s_t) as softmax computes it, for the taken actions only (the same floats).
-        shifted = np.exp(preferences - top)
+        shifted = np.exp(preferences - top[:, None])
         return actions, shifted[np.arange(n), actions] / shifted.sum(axis=1)
 
     def explore(self, policy: np.ndarray) -> np.ndarray:
@@ -215,6 +213,31 @@ class GibbsFamily(DiscreteFamily, DifferentiableFamily):
         """∂ log β/∂Ψ from π(a_t|s_t) already computed."""
         behaviour = self.behaviour_of(policy_probs, n_actions)
         return (1.0 - self.epsilon) * policy_probs * (1.0 - policy_probs) / behaviour
+
+
+@numba.njit(cache=True)
+def _greedy_actions(preferences, uniforms):
+    """Each row's argmax, its ties broken by its uniform u: the k-th maximiser, k =
+    floor(u · the number of maximisers); and each row's maximum."""
+    n, n_actions = preferences.shape
+    actions = np.empty(n, dtype=np.int64)
+    top = np.empty(n, dtype=np.float64)
+    for row in range(n):
+        best, count = preferences[row, 0], 1
+        for action in range(1, n_actions):
+            if preferences[row, action] > best:
+                best, count = preferences[row, action], 1
+            elif preferences[row, action] == best:
+                count += 1
+        pick = np.int64(uniforms[row] * count)
+        for action in range(n_actions):
+            if preferences[row, action] == best:
+                if pick == 0:
+                    actions[row] = action
+                    break
+                pick -= 1
+        top[row] = best
+    return actions, top
 
 
 class EpsilonGreedyFamily(DiscreteFamily):

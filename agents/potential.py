@@ -66,6 +66,7 @@ from __future__ import annotations
 import math
 
 import lightgbm as lgb
+import numba
 import numpy as np
 
 from agents.forest import Forest
@@ -74,16 +75,53 @@ from agents.pruning import backfit_model_text, prune_model_text
 LIGHTGBM_MAX_LEAVES = 131072
 DEDUPLICATE_FROM = 4096
 """Tree-walks (trees × states × actions) from which Ψ is evaluated once per distinct
-state: finding the distinct rows costs about 9 µs for 50 states, the walks about 70 ns
+state: finding the distinct rows costs about 3 µs for 50 states, the walks about 70 ns
 each (module docstring)."""
 
 
 def unique_rows(states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The distinct rows of a C-ordered float64 ``(n, d)`` array (bytewise), and for every
-    row the index of its distinct row."""
-    rows = states.view(np.dtype((np.void, states.dtype.itemsize * states.shape[1]))).ravel()
-    _, first, inverse = np.unique(rows, return_index=True, return_inverse=True)
+    """The distinct rows of a C-ordered float64 ``(n, d)`` array (bytewise equal), in the
+    order of their first occurrence, and for every row the index of its distinct row."""
+    first, inverse = _distinct_rows(states.view(np.uint64))
     return states[first], inverse
+
+
+@numba.njit(cache=True)
+def _distinct_rows(bits):
+    """:func:`unique_rows` on the rows' 64-bit words: one pass, an open-addressing hash
+    table of the distinct rows so far (FNV-1a over the words, linear probing)."""
+    n, d = bits.shape
+    size = 16
+    while size < 2 * n:
+        size *= 2
+    table = np.full(size, -1, dtype=np.int64)
+    first = np.empty(n, dtype=np.int64)
+    inverse = np.empty(n, dtype=np.int64)
+    distinct = 0
+    for row in range(n):
+        digest = np.uint64(14695981039346656037)
+        for column in range(d):
+            digest = (digest ^ bits[row, column]) * np.uint64(1099511628211)
+        slot = np.int64(digest ^ (digest >> np.uint64(32))) & (size - 1)
+        while True:
+            known = table[slot]
+            if known < 0:
+                table[slot] = distinct
+                first[distinct] = row
+                inverse[row] = distinct
+                distinct += 1
+                break
+            other = first[known]
+            same = True
+            for column in range(d):
+                if bits[row, column] != bits[other, column]:
+                    same = False
+                    break
+            if same:
+                inverse[row] = known
+                break
+            slot = (slot + 1) & (size - 1)
+    return first[:distinct], inverse
 
 
 def fit_one_tree(

@@ -11,7 +11,7 @@ import pb_envs  # noqa: F401  (registers the env ids)
 from agents.policies import GibbsFamily
 from agents.policyboost import PolicyBoost, centralised_labels, ranking_labels
 from agents.pools import BestPool, ReservoirPool
-from agents.potential import DEDUPLICATE_FROM, TreePotential, VectorTreePotential
+from agents.potential import DEDUPLICATE_FROM, TreePotential, VectorTreePotential, unique_rows
 from pb_core.trajectory import Trajectory
 
 
@@ -213,6 +213,23 @@ def test_repeated_states_are_evaluated_once_with_the_same_values():
     assert np.array_equal(potential.increment(batch, since=0), walked)
     assert np.array_equal(potential.increment(batch, since=10, until=30),
                           potential._forest.predict_actions(batch, 3, 10, 30))
+
+
+def test_distinct_rows_are_bytewise_in_first_occurrence_order():
+    rng = np.random.default_rng(7)
+    for n, d, distinct in ((50, 2, 5), (20_000, 3, 7_000), (1, 4, 1)):
+        pool = rng.normal(size=(distinct, d))
+        states = np.ascontiguousarray(pool[rng.integers(0, distinct, n)])
+        unique, inverse = unique_rows(states)
+        assert np.array_equal(unique[inverse], states)
+        bytewise = np.unique(states.view(np.dtype((np.void, 8 * d))).ravel())
+        assert len(unique) == len(bytewise)
+        firsts = np.array([np.flatnonzero(inverse == k)[0] for k in range(min(len(unique), 50))])
+        assert np.all(np.diff(firsts) > 0)  # numbered in the order they first occur
+    # Bytewise: -0.0 is not 0.0, and a NaN equals a NaN of the same bits.
+    signed = np.array([[0.0, np.nan], [-0.0, np.nan], [0.0, np.nan]])
+    unique, inverse = unique_rows(signed)
+    assert len(unique) == 2 and inverse.tolist() == [0, 1, 0]
 
 
 def test_a_fit_without_a_split_adds_step_size_times_the_mean_label():
