@@ -73,10 +73,10 @@ from agents.forest import Forest
 from agents.pruning import backfit_model_text, prune_model_text
 
 LIGHTGBM_MAX_LEAVES = 131072
-DEDUPLICATE_FROM = 4096
+DEDUPLICATE_FROM = 1024
 """Tree-walks (trees × states × actions) from which Ψ is evaluated once per distinct
-state: finding the distinct rows costs about 3 µs for 50 states, the walks about 70 ns
-each (module docstring)."""
+state (module docstring): finding the distinct rows costs about 4.5 µs for 50 states, the
+walks about 70 ns each, so a batch without repeats loses at most about 6%."""
 
 
 def unique_rows(states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -89,7 +89,8 @@ def unique_rows(states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 @numba.njit(cache=True)
 def _distinct_rows(bits):
     """:func:`unique_rows` on the rows' 64-bit words: one pass, an open-addressing hash
-    table of the distinct rows so far (FNV-1a over the words, linear probing)."""
+    table of the distinct rows so far (FNV-1a over the words, then MurmurHash3's
+    finaliser; linear probing)."""
     n, d = bits.shape
     size = 16
     while size < 2 * n:
@@ -102,7 +103,11 @@ def _distinct_rows(bits):
         digest = np.uint64(14695981039346656037)
         for column in range(d):
             digest = (digest ^ bits[row, column]) * np.uint64(1099511628211)
-        slot = np.int64(digest ^ (digest >> np.uint64(32))) & (size - 1)
+            digest ^= digest >> np.uint64(29)
+        # MurmurHash3's finaliser: whole-number states differ only in their high bits.
+        digest = (digest ^ (digest >> np.uint64(33))) * np.uint64(0xFF51AFD7ED558CCD)
+        digest = (digest ^ (digest >> np.uint64(33))) * np.uint64(0xC4CEB9FE1A85EC53)
+        slot = np.int64(digest >> np.uint64(33)) & (size - 1)
         while True:
             known = table[slot]
             if known < 0:
