@@ -212,15 +212,21 @@ class PolicyBoost(TreePolicyLearner):
 
     Hyperparameters. The defaults are the ``default`` configuration of
     ``agents/configs/policyboost.toml``: the paper's stated settings (section 4.2: "η = 1,
-    ε = 0, tree depth = 100, and the pool size is 10 for both pools"; m = 50, section
-    4.1) and, for what the paper leaves open or its authors' code did otherwise, the
-    best choices of the ablation study (``benchmarks/policyboost_study.py``, paper
-    protocol, 5 seeds, greedy evaluation at iteration 100 as a ratio to the optimum):
-    the authors' ranking objective and greedy sampler (1.28x, 1.24x, 3.59x on Corridor
-    World, Mountain Car, Acrobot, where Eq. 6 with the plain mean on Gibbs draws gives
-    1.24x, 1.84x, 4.39x and drifts back up on Acrobot after iteration 50) with leaves of
-    at least 0.2% of the examples (1.20x, 1.44x, 2.26x). ``config="paper"`` is
-    Algorithm 1 as written, ``config="authors"`` what the authors' code ran.
+    ε = 0, tree depth = 100"; m = 50, section 4.1) and, for what the paper leaves open or
+    what did better in the ablation study (``benchmarks/policyboost_study.py``, paper
+    protocol, greedy evaluation at iteration 100 as a ratio to the optimum on Corridor
+    World, Mountain Car, Acrobot), its choices:
+
+    - the authors' ranking objective and greedy sampler (5 seeds: 1.28x, 1.24x, 3.59x,
+      where Eq. 6 with the plain mean on Gibbs draws gives 1.24x, 1.84x, 4.39x and drifts
+      back up on Acrobot after iteration 50);
+    - leaves of at least 0.2% of the examples (1.20x, 1.44x, 2.26x);
+    - Pool_best of 10 and no Pool_uniform, where the paper states 10 for both (10 seeds:
+      1.02x, 1.19x, 2.27x against 1.31x, 1.77x, 2.40x with both pools): the reservoir's
+      old trajectories, reused as if the current policy had sampled them, hold it back.
+
+    ``config="paper"`` is Algorithm 1 as written, ``config="authors"`` what the authors'
+    code ran.
 
     - ``step_size`` η (> 0), the same for every iteration;
     - ``epsilon`` ε in [0, 1], ε-greedy exploration (a uniformly random action; in the
@@ -268,7 +274,7 @@ class PolicyBoost(TreePolicyLearner):
         width: float = 0.05,
         tree_depth: int = 100,
         pool_best: int = 10,
-        pool_uniform: int = 10,
+        pool_uniform: int = 0,
         n_trajectories: int = 50,
         objective: str = "ranking",
         baseline: str = "mean",

@@ -2,7 +2,7 @@
 
 Every variant is one of PolicyBoost's named configurations
 (``agents/configs/policyboost.toml``) with some of its arguments changed (η = 1, depth
-100, pools 10/10 unless changed; m = 50). Each runs ``--iterations`` iterations on
+100 unless changed; m = 50). Each runs ``--iterations`` iterations on
 Corridor World, Mountain Car and Acrobot under the paper's protocol (a fresh start state
 every episode), for ``--seeds`` seeds. At iterations 20, 50 and the last it records two
 figures, each the median over seeds and printed as a ratio to the computed optimum
@@ -51,6 +51,7 @@ VARIANTS: dict[str, tuple[str, dict]] = {  # name: (named configuration, its ove
     "default leaf 0.001": ("default", {"min_leaf_fraction": 0.001}),
     "default running max": ("default", {"label_scaling": "running_max"}),
     "default prune 1/3": ("default", {"prune_fraction": 1 / 3}),
+    "default pools 10/10": ("default", {"pool_uniform": 10}),
     "default pools 10/1": ("default", {"pool_uniform": 1}),
     "default pools 10/1 leaf 0.001": ("default", {"pool_uniform": 1, "min_leaf_fraction": 0.001}),
     "authors ε=0.05": ("authors", {"epsilon": 0.05}),

@@ -432,7 +432,7 @@ def test_the_named_configurations_are_what_the_paper_and_the_authors_ran():
     assert named_params("policyboost", "paper") == {
         "objective": "centralised", "baseline": "importance", "label_scaling": "none",
         "sampling": "gibbs", "epsilon": 0.0, "step_size": 1.0, "min_leaf_fraction": 0.005,
-        "prune_fraction": 0.0,
+        "prune_fraction": 0.0, "pool_best": 10, "pool_uniform": 10,
     }
     # The authors' code: ranking objective, greedy sampler, no exploration, max-abs labels,
     # trees pruned on a held-out third (WEKA's REPTree).
@@ -442,6 +442,9 @@ def test_the_named_configurations_are_what_the_paper_and_the_authors_ran():
     )
     assert authors.min_leaf_fraction == 0.001
     assert authors.prune_fraction == pytest.approx(1 / 3)
+    assert (authors.pool_best, authors.pool_uniform) == (10, 10)
+    # The default keeps Pool_best and drops Pool_uniform (the study: class docstring).
+    assert (PolicyBoost().pool_best, PolicyBoost().pool_uniform) == (10, 0)
     # The constructor's defaults are the default configuration.
     assert agents.make("policyboost", config="default").get_params() == PolicyBoost().get_params()
     # The default reading the env's action blocks (Ms. Pac-Man), nothing else changed.
@@ -460,7 +463,7 @@ def test_the_named_configurations_are_what_the_paper_and_the_authors_ran():
         **named_params("policyboost", "authors"), "pool_best": 0, "pool_uniform": 0,
     }
     assert named_params("policyboost", "default", helicopter) == {
-        **named_params("policyboost", "default"), "min_leaf_fraction": 0.25, "pool_uniform": 0,
+        **named_params("policyboost", "default"), "min_leaf_fraction": 0.25,
     }
     assert named_params("policyboost", "paper", helicopter) == named_params("policyboost", "paper")
 
