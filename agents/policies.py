@@ -218,9 +218,10 @@ class GibbsFamily(DiscreteFamily, DifferentiableFamily):
 @numba.njit(cache=True)
 def _greedy_actions(preferences, uniforms):
     """Each row's argmax, its ties broken by its uniform u: the k-th maximiser, k =
-    floor(u · the number of maximisers); and each row's maximum."""
+    floor(u · the number of maximisers); and each row's maximum. (Ψ is finite; a row
+    whose first preference is NaN finds no maximiser and takes action 0.)"""
     n, n_actions = preferences.shape
-    actions = np.empty(n, dtype=np.int64)
+    actions = np.zeros(n, dtype=np.int64)
     top = np.empty(n, dtype=np.float64)
     for row in range(n):
         best, count = preferences[row, 0], 1
