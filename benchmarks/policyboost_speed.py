@@ -10,10 +10,10 @@ experiment for ``--seeds`` seeds.
 
 Part 1, speed (seed 0, the fastest of ``--repeats`` identical runs: on this machine two
 back-to-back runs differ by up to 2x): wall time, env steps, the split sampling / labels /
-fit, and the ratio to the authors' Java + WEKA run, measured back to back on a machine like this one
-(61.3 s, 24.5 s and 1.2 s, quoted from the project's issue, not measured here); the
-per-iteration fixed cost is the time of an iteration minus its sampling, split into
-labels and fit.
+fit, and the ratio to the authors' Java + WEKA run, measured back to back on a machine
+like this one (61.3 s, 24.5 s and 1.2 s, quoted from the project's issue, not measured
+here); the per-iteration fixed cost is the time of an iteration minus its sampling,
+split into labels and fit.
 
 Part 2, the training curves: the mean steps of the sampled trajectories at iterations 5,
 10, 12, 15, 20, 50 and 100, the median over the seeds, next to the authors' anchors
