@@ -27,11 +27,12 @@ import argparse
 import gymnasium as gym
 import numpy as np
 from gymnasium.vector import AutoresetMode
-from policyboost_study import greedy_steps  # the sibling script's greedy evaluation
 
 import agents
 import pb_envs  # noqa: F401  (registers the env ids)
 from pb_envs.reference import optimal_steps
+
+from policyboost_study import greedy_steps  # the sibling script's greedy evaluation
 
 ENVS = ("CorridorWorld-PB-v0", "MountainCar-PB-v0", "Acrobot-PB-v0")
 LEARNERS = ("policyboost", "nppg", "reinforce", "sarsa", "lspi")
