@@ -67,13 +67,17 @@ CURVE = (5, 10, 12, 15, 20, 50, 100)
 ITERATIONS = 100
 
 
-def experiment(config: str, env_id: str, seed: int) -> tuple[agents.Learner, list]:
-    m = EXPERIMENTS[env_id][0]
-    env = gym.make_vec(
-        env_id, num_envs=m, fixed_start=True, autoreset_mode=AutoresetMode.DISABLED
+def experiment_env(env_id: str) -> gym.vector.VectorEnv:
+    """The authors' experiment on ``env_id``: m rows from one fixed start, DISABLED autoreset."""
+    return gym.make_vec(
+        env_id, num_envs=EXPERIMENTS[env_id][0], fixed_start=True,
+        autoreset_mode=AutoresetMode.DISABLED,
     )
-    learner = agents.make("policyboost", config=config, n_trajectories=m)
-    return learner, learner.learn(env, ITERATIONS, seed)
+
+
+def experiment(config: str, env_id: str, seed: int) -> tuple[agents.Learner, list]:
+    learner = agents.make("policyboost", config=config, n_trajectories=EXPERIMENTS[env_id][0])
+    return learner, learner.learn(experiment_env(env_id), ITERATIONS, seed)
 
 
 def evaluation_cost(learner: agents.Learner, env_id: str, tree_counts: tuple[int, ...]) -> dict:

@@ -34,15 +34,13 @@ import tempfile
 import time
 from pathlib import Path
 
-import gymnasium as gym
 import numpy as np
-from gymnasium.vector import AutoresetMode
 
 import pb_envs  # noqa: F401  (registers the env ids)
 from agents.configs import named_params
 from agents.policyboost import PolicyBoost
 
-from policyboost_speed import EXPERIMENTS, GOALS
+from policyboost_speed import EXPERIMENTS, GOALS, experiment_env
 
 JAVA_SOURCE = Path(__file__).with_name("java") / "RepTreeForest.java"
 CURVE = (5, 10, 15, 20)
@@ -109,7 +107,7 @@ class WekaPotential:
 
 def _lines(rows: np.ndarray) -> str:
     """Rows as lines of round-tripping decimals (repr), read by Double.parseDouble."""
-    return "".join(" ".join(map(repr, map(float, row))) + "\n" for row in rows)
+    return "".join(" ".join(map(repr, row)) + "\n" for row in rows.tolist())
 
 
 class WekaPolicyBoost(PolicyBoost):
@@ -123,12 +121,10 @@ class WekaPolicyBoost(PolicyBoost):
 
 
 def run(learner_class: type[PolicyBoost], env_id: str, seed: int, iterations: int) -> list[float]:
-    m = EXPERIMENTS[env_id][0]
-    env = gym.make_vec(
-        env_id, num_envs=m, fixed_start=True, autoreset_mode=AutoresetMode.DISABLED
+    learner = learner_class(
+        **named_params("policyboost", "authors", env_id), n_trajectories=EXPERIMENTS[env_id][0]
     )
-    learner = learner_class(**named_params("policyboost", "authors", env_id), n_trajectories=m)
-    history = learner.learn(env, iterations, seed)
+    history = learner.learn(experiment_env(env_id), iterations, seed)
     if isinstance(learner.potential, WekaPotential):
         learner.potential.close()
     return [record.mean_steps for record in history]
