@@ -10,10 +10,23 @@ experiment for ``--seeds`` seeds.
 
 Part 1, speed (seed 0, the fastest of ``--repeats`` identical runs: on this machine two
 back-to-back runs differ by up to 2x): wall time, env steps, the split sampling / labels /
-fit, and the ratio to the authors' Java + WEKA run, measured back to back on a machine
-like this one (61.3 s, 24.5 s and 1.2 s, quoted from the project's issue, not measured
-here); the per-iteration fixed cost is the time of an iteration minus its sampling,
-split into labels and fit.
+fit, and the ratio to the authors' Java + WEKA run; the per-iteration fixed cost is the
+time of an iteration minus its sampling, split into labels and fit. Without ``--java`` the
+Java times are those quoted in the project's issue (61.3 s, 24.5 s and 1.2 s, measured
+back to back on a machine like this one on another day; this machine's speed varies by
+2x and more from day to day, so a quoted ratio can be off by as much). With ``--java
+CMD`` the authors' own code runs first, in the same invocation, and the ratio is to its
+wall time in this run (trial 0, the fastest of ``--repeats``).
+
+``--java CMD``: a command that runs the authors' Java for one experiment, called as
+``CMD DOMAIN TRIAL ITERATIONS`` (DOMAIN: ``mc``, ``acrobot`` or ``cw``), printing
+``it K mean_steps X`` for each iteration K and ``wall_seconds S``, the seconds of its
+learning run. Their code is theirs, not part of this project: it is built from their
+published source (``snowfeet/policyboosting``: ``RankBoostPoolPolicy`` of commit 5f67f34,
+WEKA 3.6.14), with the trajectory reward divided by the horizon (``classic-domains.md``),
+a state-action row being the state's features then the action, every random draw seeded
+from the trial, and one fixed start per run, as in ``agents/configs/policyboost.toml``.
+Part 2 then also prints their median curve over the same number of trials (0, 1, ...).
 
 Part 2, the training curves: the mean steps of the sampled trajectories at iterations 5,
 10, 12, 15, 20, 50 and 100, the median over the seeds, next to the authors' anchors
@@ -30,15 +43,17 @@ trees of the final potential.
 Part 4, LightGBM's floor: one fit as the learner makes it (:func:`agents.potential.fit_one_tree`
 with the default configuration's tree settings, no pruning) on random rows of each env's
 width, the median of 20, and 100 such fits against the 10x goal's whole budget (the
-Java run's seconds / 10): the part of the goal that no sampler can buy back.
+Java run's seconds / 10, Part 1's): the part of the goal that no sampler can buy back.
 
     python benchmarks/policyboost_speed.py [--seeds 5] [--repeats 3]
-        [--configs paper authors default]
+        [--configs paper authors default] [--java CMD]
 """
 
 from __future__ import annotations
 
 import argparse
+import shlex
+import subprocess
 import time
 
 import gymnasium as gym
@@ -60,6 +75,8 @@ GOALS = {  # env id: (iteration, the most mean steps the authors' configuration 
     "Acrobot-PB-v0": (20, 150),
     "CorridorWorld-PB-v0": (10, 26),
 }
+JAVA_DOMAINS = {"MountainCar-PB-v0": "mc", "Acrobot-PB-v0": "acrobot", "CorridorWorld-PB-v0": "cw"}
+"""The authors' name of each experiment's domain, as ``--java CMD`` takes it."""
 CLASSIC_CONFIGS = ["paper", "authors", "default"]
 """The configurations these experiments run by default (``action_features`` reads blocks
 of features that the classic envs do not have)."""
@@ -78,6 +95,29 @@ def experiment_env(env_id: str) -> gym.vector.VectorEnv:
 def experiment(config: str, env_id: str, seed: int) -> tuple[agents.Learner, list]:
     learner = agents.make("policyboost", config=config, n_trajectories=EXPERIMENTS[env_id][0])
     return learner, learner.learn(experiment_env(env_id), ITERATIONS, seed)
+
+
+def java_run(command: str, env_id: str, trial: int) -> tuple[float, list[float]]:
+    """One run of the authors' Java (``--java``): its wall seconds and its mean steps at
+    every iteration; a one-line error if the command fails or prints something else."""
+    argv = [*shlex.split(command), JAVA_DOMAINS[env_id], str(trial), str(ITERATIONS)]
+    try:
+        done = subprocess.run(argv, capture_output=True, text=True)
+    except OSError as error:
+        raise SystemExit(f"invalid --java {command!r}: {error}") from None
+    lines = [line.split() for line in done.stdout.split("\n")]
+    try:
+        steps = [float(words[3]) for words in lines if words[:1] == ["it"]]
+        walls = [float(words[1]) for words in lines if words[:1] == ["wall_seconds"]]
+    except (IndexError, ValueError):
+        steps, walls = [], []
+    if done.returncode or len(steps) != ITERATIONS or len(walls) != 1:
+        raise SystemExit(
+            f"invalid --java run {' '.join(argv)!r}: exit code {done.returncode}, "
+            f"{len(steps)} 'it K mean_steps X' lines and {len(walls)} 'wall_seconds S' lines, "
+            f"expected 0, {ITERATIONS} and 1"
+        )
+    return walls[0], steps
 
 
 def evaluation_cost(learner: agents.Learner, env_id: str, tree_counts: tuple[int, ...]) -> dict:
@@ -100,18 +140,32 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--configs", nargs="+", choices=available("policyboost"),
                         default=CLASSIC_CONFIGS)
+    parser.add_argument("--java", metavar="CMD",
+                        help="run the authors' Java for each experiment in this run")
     args = parser.parse_args()
 
+    java_seconds = {env_id: java for env_id, (_, java) in EXPERIMENTS.items()}
+    curves: dict[tuple[str, str], list[list[float]]] = {}
+    if args.java:
+        for env_id in EXPERIMENTS:
+            runs = [java_run(args.java, env_id, trial) for trial in range(args.seeds)]
+            runs += [java_run(args.java, env_id, 0) for _ in range(args.repeats - 1)]
+            java_seconds[env_id] = min(wall for wall, _ in runs[:1] + runs[args.seeds:])
+            curves[("their Java", env_id)] = [
+                [steps[k - 1] for k in CURVE] for _, steps in runs[: args.seeds]
+            ]
+
     print(f"Part 1: the authors' experiments, seed 0, fixed start, 100 iterations, the "
-          f"fastest of {args.repeats} runs")
+          f"fastest of {args.repeats} runs; their Java "
+          + ("run here, trial 0" if args.java else "as quoted in the issue"))
     print(
         f"{'config':<9}{'env':<22}{'m':>4}{'wall s':>9}{'env steps':>12}{'sample s':>10}"
         f"{'labels s':>10}{'fit s':>8}{'ms/it fixed':>12}{'Java s':>8}{'speed-up':>10}"
     )
-    curves: dict[tuple[str, str], list[list[float]]] = {}
     final_learners = {}
     for config in args.configs:
-        for env_id, (m, java) in EXPERIMENTS.items():
+        for env_id, (m, _) in EXPERIMENTS.items():
+            java = java_seconds[env_id]
             for seed in range(args.seeds):
                 learner, history = experiment(config, env_id, seed)
                 curves.setdefault((config, env_id), []).append(
@@ -137,13 +191,13 @@ def main() -> None:
 
     print(f"\nPart 2: training curves, mean steps of the sampled trajectories, median of "
           f"{args.seeds} seeds (goal: at or under the bound by its iteration)")
-    print(f"{'config':<9}{'env':<22}" + "".join(f"{f'it {k}':>9}" for k in CURVE)
+    print(f"{'config':<11}{'env':<22}" + "".join(f"{f'it {k}':>9}" for k in CURVE)
           + f"{'goal':>14}{'met':>6}")
-    for (config, env_id), runs in curves.items():
+    for (config, env_id), runs in sorted(curves.items(), key=lambda item: item[0][1]):
         median = np.median(np.array(runs), axis=0)
         by, bound = GOALS[env_id]
         reached = median[CURVE.index(by)]
-        print(f"{config:<9}{env_id:<22}" + "".join(f"{v:>9.1f}" for v in median)
+        print(f"{config:<11}{env_id:<22}" + "".join(f"{v:>9.1f}" for v in median)
               + f"{f'<= {bound} by {by}':>14}{'yes' if reached <= bound else 'no':>6}")
 
     print("\nPart 3: Ψ for 50 states × all actions (distinct states), µs per call")
@@ -153,7 +207,7 @@ def main() -> None:
         costs = evaluation_cost(learner, env_id, tree_counts)
         cells = "".join(f"{costs[k]:>12.1f}" if k in costs else f"{'-':>12}" for k in tree_counts)
         print(f"{config:<9}{env_id:<22}{cells}")
-    print_fit_floor()
+    print_fit_floor(java_seconds)
 
 
 def fit_floor(width: int, rows: int, noise: bool, repeats: int = 20) -> float:
@@ -174,12 +228,12 @@ def fit_floor(width: int, rows: int, noise: bool, repeats: int = 20) -> float:
     return float(np.median(times))
 
 
-def print_fit_floor() -> None:
+def print_fit_floor(java_seconds: dict[str, float]) -> None:
     print("\nPart 4: LightGBM's floor, ms per fit (median of 20) on labels one split fits "
           "and on noise, and 100 one-split fits against the 10x goal's budget (Java s / 10)")
     print(f"{'env':<22}{'rows':>8}{'one split':>11}{'noise':>9}{'100 fits s':>12}"
           f"{'budget s':>10}{'share':>8}")
-    for env_id, (_, java) in EXPERIMENTS.items():
+    for env_id, java in java_seconds.items():
         width = gym.make(env_id).observation_space.shape[0]
         for rows in (1_000, 10_000):
             floor = fit_floor(width, rows, noise=False)
