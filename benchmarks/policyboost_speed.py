@@ -34,8 +34,9 @@ Part 2, the training curves: the mean steps of the sampled trajectories at itera
 202 at 100 in another run; Acrobot 102 by 19 and 96 by 13; Corridor World about 22-24 by
 9-13). The goals: the ``authors`` configuration at or under 200 steps by iteration 15
 (Mountain Car), 150 by 20 (Acrobot) and 26 by 10 (Corridor World). Single runs of theirs
-are no median: rebuilt on this machine and run seeded, their code misses all three goals
-in the median (``agents/configs/policyboost.toml`` gives the figures).
+are no median: rebuilt on this machine and run seeded, their code misses the Acrobot and
+Corridor World goals in the median, and Mountain Car's in one of two rebuilds
+(``agents/configs/policyboost.toml`` gives the figures).
 
 Part 3, policy evaluation cost: Ψ for 50 states × all actions against the number of
 trees of the final potential.
