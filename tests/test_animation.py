@@ -11,6 +11,7 @@ from PIL import Image
 import agents
 from pb_bench import animation
 from pb_bench.report import write_report
+from pb_bench.report_data import load_results
 from pb_envs.pacman.env import PacManEnv
 
 import report_fixture as fx
@@ -103,9 +104,9 @@ def test_the_report_draws_the_best_kept_pacman_policy(tmp_path):
     assert f"the game of seed {median:,}, {game.score:,} points in {game.ticks:,} ticks" in (
         markdown)
     assert "![Ms. Pac-Man's first level](figures/pacman.gif)" in markdown
-    first = gif.read_bytes()
-    write_report(results, out)
-    assert gif.read_bytes() == first
+    # Drawn again from the same results (the report's own call, without its figures).
+    animation.pacman_gif(load_results(results), tmp_path / "again.gif")
+    assert (tmp_path / "again.gif").read_bytes() == gif.read_bytes()
     for path in (results / "fig7").glob("*.policy.json"):
         path.unlink()
     for cell in plain:  # the same cells, no policy kept
