@@ -11,7 +11,9 @@
 - A learner's policy is a :mod:`policy family <agents.policies>` over its preferences:
   ``behaviour_probabilities(observations)`` is β, the policy as sampled (exploration
   included), on a batch (discrete actions); ``act(observations, deterministic)`` draws
-  from β, or takes the family's greedy action when ``deterministic``.
+  from β, or takes the family's mode when ``deterministic``, a tie between actions of
+  maximal preference broken uniformly at random (``protocol.md``); ``greedy(observations,
+  tie_uniforms)`` gives that mode with the uniforms given and says which rows were ties.
 - ``save(path)`` / ``load(path)`` round-trip exactly: the loaded learner gives the same
   probabilities on any input. Files are JSON, written atomically (:mod:`pb_core.files`).
 
@@ -246,20 +248,32 @@ class Learner(ABC):
         deterministic: bool = False,
         rng: np.random.Generator | None = None,
     ) -> np.ndarray:
-        """Actions for a batch: the family's greedy action, or drawn from β with ``rng``.
+        """Actions for a batch: drawn from β with ``rng``, or, ``deterministic``, the
+        policy's mode with its ties broken uniformly at random by one uniform per row from
+        ``rng`` (``protocol.md``; :meth:`greedy`).
 
         Without ``rng`` the draws come from the run's evaluation stream after ``learn``
         (never a training stream: see the module docstring), and from a generator seeded
         with 0 after ``load``, so they are reproducible.
         """
-        preferences = self._preferences(self._checked(observations))
-        if deterministic:
-            return self.family.greedy(preferences)
+        observations = self._checked(observations)
         if rng is None:
             if getattr(self, "_evaluation_rng", None) is None:
                 self._evaluation_rng = np.random.default_rng(0)
             rng = self._evaluation_rng
+        preferences = self._preferences(observations)
+        if deterministic:
+            return self.family.greedy(preferences, rng.random(len(observations)))[0]
         return self.family.sample(preferences, rng)[0]
+
+    def greedy(
+        self, observations: np.ndarray, tie_uniforms: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(the deterministic actions of a batch, which rows were ties): the family's mode,
+        row i's tie broken by its uniform ``tie_uniforms[i]`` in [0, 1)
+        (:mod:`agents.policies`). The bench's evaluation draws each episode's uniforms
+        from that episode's own generator (``protocol.md``)."""
+        return self.family.greedy(self._preferences(self._checked(observations)), tie_uniforms)
 
     def _checked(self, observations: Any) -> np.ndarray:
         """A batch of observations of the trained-on shape as float64, or the one-line error."""

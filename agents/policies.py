@@ -10,7 +10,11 @@ Every family offers, for preferences ``(n, ·)`` of n states:
   sampled, exploration included), and the probability stored with each step (β of the
   drawn action; a density for continuous actions);
 - ``probabilities(preferences, actions)``: β(a_t|s_t) of given actions;
-- ``greedy(preferences)``: the deterministic evaluation action;
+- ``greedy(preferences, tie_uniforms)``: the deterministic action, the policy's mode
+  (``protocol.md``), and which rows were ties: where several discrete actions share the
+  maximal preference (to the last bit), row i takes the k-th of its c maximisers, k =
+  floor(u_i · c), u_i its uniform in [0, 1), so that a tie is broken uniformly at random
+  by whoever draws the uniforms (the evaluation: from each episode's own seed);
 - ``distribution(preferences)``: β(·|s), ``(n, n_actions)`` (discrete families only).
 
 A :class:`DifferentiableFamily` (the policy-gradient learners') adds the derivatives with
@@ -76,8 +80,11 @@ class PolicyFamily(ABC):
         """β(a_t|s_t) of the given actions."""
 
     @abstractmethod
-    def greedy(self, preferences: np.ndarray) -> np.ndarray:
-        """The deterministic evaluation action of every row."""
+    def greedy(
+        self, preferences: np.ndarray, tie_uniforms: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(the deterministic action of every row, whether the row's mode was a tie),
+        ties broken by each row's uniform (module docstring)."""
 
 
 class DiscreteFamily(PolicyFamily):
@@ -97,9 +104,19 @@ class DiscreteFamily(PolicyFamily):
     def probabilities(self, preferences: np.ndarray, actions: np.ndarray) -> np.ndarray:
         return self.distribution(preferences)[np.arange(len(actions)), actions]
 
-    def greedy(self, preferences: np.ndarray) -> np.ndarray:
-        """argmax of the preferences, the first maximiser on ties."""
-        return preferences.argmax(axis=1)
+    def greedy(
+        self, preferences: np.ndarray, tie_uniforms: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """argmax of the preferences, a tie broken by the row's uniform."""
+        preferences = np.ascontiguousarray(preferences, dtype=np.float64)
+        uniforms = np.asarray(tie_uniforms, dtype=np.float64)
+        if uniforms.shape != (len(preferences),):
+            raise ValueError(
+                f"invalid tie_uniforms of shape {uniforms.shape}: expected one uniform per "
+                f"row, ({len(preferences)},)"
+            )
+        actions, _, maximisers = _greedy_actions(preferences, uniforms)
+        return actions, maximisers > 1
 
 
 class DifferentiableFamily(PolicyFamily):
@@ -175,7 +192,7 @@ class GibbsFamily(DiscreteFamily, DifferentiableFamily):
         exploring = rng.random(n) < self.epsilon if self.epsilon > 0 else None
         random_actions = rng.integers(0, n_actions, size=n) if self.epsilon > 0 else None
         preferences = np.ascontiguousarray(preferences, dtype=np.float64)
-        actions, top = _greedy_actions(preferences, rng.random(n))
+        actions, top, _ = _greedy_actions(preferences, rng.random(n))
         if exploring is not None:
             actions = np.where(exploring, random_actions, actions)
         # π(a_t|s_t) as softmax computes it, for the taken actions only (the same floats).
@@ -218,11 +235,13 @@ class GibbsFamily(DiscreteFamily, DifferentiableFamily):
 @numba.njit(cache=True)
 def _greedy_actions(preferences, uniforms):
     """Each row's argmax, its ties broken by its uniform u: the k-th maximiser, k =
-    floor(u · the number of maximisers); and each row's maximum. (Ψ is finite; a row
-    whose first preference is NaN finds no maximiser and takes action 0.)"""
+    floor(u · the number of maximisers); each row's maximum and its number of
+    maximisers. (Ψ is finite; a row whose first preference is NaN finds no maximiser and
+    takes action 0.)"""
     n, n_actions = preferences.shape
     actions = np.zeros(n, dtype=np.int64)
     top = np.empty(n, dtype=np.float64)
+    counts = np.empty(n, dtype=np.int64)
     for row in range(n):
         best, count = preferences[row, 0], 1
         for action in range(1, n_actions):
@@ -238,7 +257,8 @@ def _greedy_actions(preferences, uniforms):
                     break
                 pick -= 1
         top[row] = best
-    return actions, top
+        counts[row] = count
+    return actions, top, counts
 
 
 class EpsilonGreedyFamily(DiscreteFamily):
@@ -246,7 +266,8 @@ class EpsilonGreedyFamily(DiscreteFamily):
 
     The greedy mass 1 - ε is split evenly among tied maximisers (a fresh Q = 0 ties every
     action, and a first-index tie-break would push one action only); every action gets
-    ε/|A| more. The evaluation action is the first maximiser.
+    ε/|A| more. The deterministic action is a maximiser, ties broken by the row's uniform
+    (as for every discrete family).
     """
 
     def __init__(self, epsilon: float = 0.0):
@@ -351,5 +372,8 @@ class GaussianFamily(DifferentiableFamily):
         share = (1.0 - self.epsilon) * self.policy_probabilities(preferences, actions)
         return (share / self.probabilities(preferences, actions))[:, None] * score
 
-    def greedy(self, preferences: np.ndarray) -> np.ndarray:
-        return np.clip(preferences, self.low, self.high)
+    def greedy(
+        self, preferences: np.ndarray, tie_uniforms: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The mean clipped to the box; a Gaussian's mode is never a tie."""
+        return np.clip(preferences, self.low, self.high), np.zeros(len(preferences), bool)

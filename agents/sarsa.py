@@ -185,7 +185,17 @@ class SarsaLambda(LinearQPolicy, Learner):
         rng: np.random.Generator | None = None,
     ) -> np.ndarray:
         """The chosen actions; with ``action_set``, the listed action vectors."""
-        choices = super().act(observations, deterministic, rng)
+        return self._played(super().act(observations, deterministic, rng))
+
+    def greedy(
+        self, observations: np.ndarray, tie_uniforms: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The greedy choices, as :meth:`act` plays them, and which rows were ties."""
+        choices, tied = super().greedy(observations, tie_uniforms)
+        return self._played(choices), tied
+
+    def _played(self, choices: np.ndarray) -> np.ndarray:
+        """The actions of the choices: with ``action_set``, the listed action vectors."""
         return choices if self._action_vectors is None else self._action_vectors[choices]
 
     def _iteration(

@@ -41,13 +41,15 @@ def row_table(results: Results, resamples: int = stats.DEFAULT_RESAMPLES, seed: 
               ) -> pd.DataFrame:
     """One row per leaderboard row: its fields, ``n`` seeds, the final greedy score's
     ``mean`` with ``ci_low``/``ci_high``, ``iqm`` and ``median``, the final stochastic
-    ``stochastic`` mean, and ``env_steps`` and ``wall_time`` as means per seed."""
+    ``stochastic`` mean, the final greedy evaluation's ``tie_fraction`` (NaN unless every
+    seed recorded it), and ``env_steps`` and ``wall_time`` as means per seed."""
     records = []
     for _, cells in results.cells.groupby("row", sort=True):
         cells = cells.sort_values("seed")
         first = cells.iloc[0]
         summary = stats.summarize(cells["final"].to_numpy(), resamples=resamples, seed=seed)
         stochastic = cells["final_stochastic"].to_numpy()
+        ties = cells["final_tie_fraction"].to_numpy()
         records.append({
             **{key: first[key] for key in (
                 "row", "figure", "env_id", "env_kwargs", "kind", "learner", "config",
@@ -62,6 +64,7 @@ def row_table(results: Results, resamples: int = stats.DEFAULT_RESAMPLES, seed: 
             "iqm": summary.iqm,
             "median": summary.median,
             "stochastic": float(stochastic.mean()) if np.isfinite(stochastic).all() else np.nan,
+            "tie_fraction": float(ties.mean()) if np.isfinite(ties).all() else np.nan,
             "env_steps": float(cells["env_steps"].mean()),
             "wall_time": float(cells["wall_time"].mean()),
         })

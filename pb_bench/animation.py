@@ -34,6 +34,7 @@ import numpy as np
 import pandas as pd
 from PIL import Image
 
+from pb_bench.evaluation import tie_generator
 from pb_bench.report_data import Results, read_result
 from pb_core.checks import check_choice
 from pb_core.files import write_atomically
@@ -149,9 +150,12 @@ def write_game_gif(game: Game, path: str | os.PathLike) -> None:
     write_atomically(path, lambda stream: stream.write(data))
 
 
-def learner_policy(learner: Any) -> Policy:
-    """A trained learner's greedy action, the leaderboard's headline policy."""
-    return lambda observations: learner.act(observations, deterministic=True)
+def learner_policy(learner: Any, seed: int) -> Policy:
+    """A trained learner's greedy action, the leaderboard's headline policy, in the game
+    reset with ``seed``: its ties broken by that game's own tie generator
+    (:func:`pb_bench.evaluation.tie_generator`, ``protocol.md``)."""
+    rng = tie_generator(seed)
+    return lambda observations: learner.act(observations, deterministic=True, rng=rng)
 
 
 def best_pacman_cell(results: Results) -> pd.Series | None:
@@ -178,12 +182,13 @@ def pacman_gif(results: Results, path: str | os.PathLike) -> str | None:
         return None
     config = read_result(results.root / cell["path"])["config"]
     first = config["evaluation"]["seed"]
-    policy = learner_policy(agents.load(results.root / cell["policy_file"]))
+    learner = agents.load(results.root / cell["policy_file"])
     seeds = range(first, first + CANDIDATE_GAMES)
-    scores = [play_ticks(policy, seed, **config["env_kwargs"], every=0).score for seed in seeds]
+    scores = [play_ticks(learner_policy(learner, seed), seed, **config["env_kwargs"],
+                         every=0).score for seed in seeds]
     ranked = sorted(zip(scores, seeds, strict=True))
     _, seed = ranked[(len(ranked) - 1) // 2]
-    game = play_ticks(policy, seed, **config["env_kwargs"])
+    game = play_ticks(learner_policy(learner, seed), seed, **config["env_kwargs"])
     write_game_gif(game, path)
     ending = "clears the level" if game.cleared else "ends without clearing the level"
     return (

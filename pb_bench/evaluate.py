@@ -11,8 +11,10 @@ would get.
     its constructor takes one), built on each evaluation's vector env, whose ``act(
     observations, deterministic=False)`` returns the actions of a batch; ``act`` gets
     ``deterministic`` (True for the greedy evaluation), and ``rows`` (which env rows the
-    batch is of) and ``rng`` (a seeded generator for the stochastic evaluation) if it
-    takes them;
+    batch is of) and ``rng`` (a seeded generator: the evaluation's tie generator in the
+    greedy mode, to break ties between actions of maximal preference uniformly at random
+    as ``protocol.md`` asks; the stochastic evaluation's action generator) if it takes
+    them;
   - an **object with an ``act`` method**, called the same way (built once, by you);
   - any other **callable**: a batch policy ``policy(observations) -> actions``, with
     ``observations`` of shape ``(n, *observation_shape)`` and ``actions`` ``(n,)`` ints
@@ -22,7 +24,9 @@ The agent is evaluated exactly as every leaderboard row (:mod:`pb_bench.evaluati
 the env with its leaderboard keywords, ``episodes`` held-out episodes from the
 evaluation seed, greedy (the headline) and stochastic. The row printed gives the greedy
 mean with its 95% bootstrap confidence interval over the episodes
-(:func:`pb_bench.stats.summarize`), its IQM, the stochastic mean and the episodes.
+(:func:`pb_bench.stats.summarize`), its IQM, the stochastic mean, the episodes, and the
+share of the greedy decisions that were ties (a saved learner's; "–" for an agent whose
+preferences the bench does not see).
 """
 
 from __future__ import annotations
@@ -41,7 +45,14 @@ import agents
 import pb_envs
 from agents.episodes import Decide
 from pb_bench import stats
-from pb_bench.evaluation import MakeDecide, evaluate, learner_policy, metric_of
+from pb_bench.evaluation import (
+    EpisodeTies,
+    MakeDecide,
+    evaluate,
+    learner_policy,
+    metric_of,
+    tie_generator,
+)
 from pb_bench.experiments import env_kwargs, evaluation_settings
 from pb_core.checks import check_choice
 
@@ -76,11 +87,17 @@ def _act_caller(act: Any) -> Any:
         accepted = set()
 
     def call(states: np.ndarray, rows: np.ndarray, mode: str, rng: np.random.Generator):
-        keywords = {"deterministic": mode == "greedy", "rows": rows, "rng": None
-                    if mode == "greedy" else rng}
+        keywords = {"deterministic": mode == "greedy", "rows": rows, "rng": rng}
         return act(states, **{k: v for k, v in keywords.items() if k in accepted})
 
     return call
+
+
+def _agent_generator(mode: str, seed: int, ties: EpisodeTies) -> np.random.Generator:
+    """The ``rng`` an agent's ``act`` gets: the evaluation's tie generator in the greedy
+    mode (``protocol.md``: ties broken from the evaluation's seeds, never a training
+    stream), a generator of the action seed in the stochastic mode."""
+    return tie_generator(ties.seed) if mode == "greedy" else np.random.default_rng(seed)
 
 
 def agent_policy(spec: str) -> tuple[str, MakeDecide]:
@@ -95,25 +112,25 @@ def agent_policy(spec: str) -> tuple[str, MakeDecide]:
     if inspect.isclass(value):
         takes_seed = "seed" in inspect.signature(value).parameters
 
-        def build(env: Any, mode: str, seed: int) -> Decide:
+        def build(env: Any, mode: str, seed: int, ties: EpisodeTies) -> Decide:
             agent = value(env, seed=seed) if takes_seed else value(env)
             if not callable(getattr(agent, "act", None)):
                 raise ValueError(f"invalid agent {spec!r}: its instances have no act method")
             call = _act_caller(agent.act)
-            rng = np.random.default_rng(seed)
+            rng = _agent_generator(mode, seed, ties)
             return lambda states, rows: (call(states, rows, mode, rng), None, None)
 
         return spec, build
     if callable(getattr(value, "act", None)):
         call = _act_caller(value.act)
 
-        def bind(env: Any, mode: str, seed: int) -> Decide:
-            rng = np.random.default_rng(seed)
+        def bind(env: Any, mode: str, seed: int, ties: EpisodeTies) -> Decide:
+            rng = _agent_generator(mode, seed, ties)
             return lambda states, rows: (call(states, rows, mode, rng), None, None)
 
         return spec, bind
     if callable(value):
-        return spec, lambda env, mode, seed: lambda states, rows: (value(states), None, None)
+        return spec, lambda env, mode, seed, ties: lambda states, rows: (value(states), None, None)
     raise ValueError(
         f"invalid agent {spec!r}: {type(value).__name__} is not callable, expected a class, an "
         "object with act, or a policy(observations) -> actions"
@@ -137,7 +154,8 @@ def evaluate_agent(
         "label": label, "env_id": env_id, "metric": metric,
         "higher_is_better": higher_is_better, "episodes": episodes,
         "seed": settings["seed"], "greedy": stats.summarize(results["greedy"]["per_episode"]),
-        "stochastic": results["stochastic"]["mean"], "evaluation": results,
+        "stochastic": results["stochastic"]["mean"],
+        "tie_fraction": results["greedy"].get("tie_fraction"), "evaluation": results,
     }
 
 
@@ -145,14 +163,16 @@ def format_row(row: dict[str, Any]) -> str:
     """The row as the leaderboard's Markdown table prints it, under a line saying how it
     was measured."""
     greedy = row["greedy"]
+    ties = "–" if row["tie_fraction"] is None else f"{100 * row['tie_fraction']:.1f}%"
     better = "higher" if row["higher_is_better"] else "lower"
     return "\n".join((
         f"{row['env_id']}: {row['episodes']} held-out episodes (reset seed {row['seed']}, the "
         f"paper protocol's starts); {row['metric']}, {better} is better; greedy is the headline",
-        f"| agent | {row['metric']} (greedy) | 95% CI | IQM | stochastic | episodes |",
-        "|---|---|---|---|---|---|",
+        f"| agent | {row['metric']} (greedy) | 95% CI | IQM | stochastic | episodes | "
+        "greedy ties |",
+        "|---|---|---|---|---|---|---|",
         f"| {row['label']} | {greedy.mean:.2f} | [{greedy.ci_low:.2f}, {greedy.ci_high:.2f}] | "
-        f"{greedy.iqm:.2f} | {row['stochastic']:.2f} | {row['episodes']} |",
+        f"{greedy.iqm:.2f} | {row['stochastic']:.2f} | {row['episodes']} | {ties} |",
     ))
 
 

@@ -347,14 +347,21 @@ def _policy_path(results: Results, cell: pd.Series) -> Path:
     return results.root / cell["policy_file"]
 
 
+MAP_TIE_SEED = 0
+"""The seed of the generator that breaks the greedy maps' ties."""
+
+
 def greedy_map(act: Any, env_id: str) -> tuple[np.ndarray, Sequence[tuple[float, float]]]:
-    """The greedy action ``act(states, deterministic=True)`` over :data:`POLICY_GRIDS`
-    ``[env_id]``: an array (velocity × position for Mountain Car, 1 × position for
-    Corridor World) and the extents."""
+    """The greedy action ``act(states, deterministic=True, rng=...)`` over
+    :data:`POLICY_GRIDS` ``[env_id]``: an array (velocity × position for Mountain Car,
+    1 × position for Corridor World) and the extents. Ties between actions of maximal
+    preference are broken (``protocol.md``) by :data:`MAP_TIE_SEED`'s generator, row by
+    row in grid order, so a policy always gets the same map."""
     axes = [np.linspace(low, high, points) for low, high, points in POLICY_GRIDS[env_id]]
     mesh = np.meshgrid(*axes, indexing="xy")
     states = np.stack([m.ravel() for m in mesh], axis=1)
-    actions = np.asarray(act(states, deterministic=True)).reshape(mesh[0].shape)
+    tie_rng = np.random.default_rng(MAP_TIE_SEED)
+    actions = np.asarray(act(states, deterministic=True, rng=tie_rng)).reshape(mesh[0].shape)
     extents = [(low, high) for low, high, _ in POLICY_GRIDS[env_id]]
     return np.atleast_2d(actions), extents
 
@@ -368,7 +375,7 @@ def optimum_map(env_id: str) -> tuple[np.ndarray, Sequence[tuple[float, float]],
     takes from the 200 reference starts next to the stored optimum's."""
     optimum = optimal_steps(env_id)
     actions, extents = greedy_map(
-        lambda states, deterministic: optimal_policy.optimal_actions(env_id, states), env_id
+        lambda states, deterministic, rng: optimal_policy.optimal_actions(env_id, states), env_id
     )
     if env_id == "MountainCar-PB-v0":
         grid = optimal_policy.mountain_car_value_iteration()

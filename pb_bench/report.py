@@ -6,9 +6,10 @@ aggregates each row over its seeds (:mod:`pb_bench.aggregate`), judges the paper
 
 - ``LEADERBOARD.md``: the claims' verdicts with their rules and evidence, then per figure
   and env a table: the learner rows (label, protocol, grid value, the final greedy
-  score's mean with its 95% CI, IQM, median, the final stochastic mean, seeds, budget,
-  env steps and wall time per seed), then the reference rows; Figure 4 adds an
-  aggregate across the classic domains (a stratified bootstrap over env × seed);
+  score's mean with its 95% CI, the share of its decisions that were ties, IQM, median,
+  the final stochastic mean, seeds, budget, env steps and wall time per seed), then the
+  reference rows; Figure 4 adds an aggregate across the classic domains (a stratified
+  bootstrap over env × seed);
 - ``figures/fig1.png`` … ``fig7.png`` for each figure that has results, and
   ``figures/policies.png`` when Figure 4's learner cells saved their policies, and
   ``figures/pacman.gif`` (:mod:`pb_bench.animation`) when Figure 7's did.
@@ -192,6 +193,26 @@ def _steps(steps: float) -> str:
     return f"{steps:,.0f}"
 
 
+def _percent(fraction: float) -> str:
+    return f"{100 * fraction:.1f}%" if np.isfinite(fraction) else "–"
+
+
+def _tie_rule_note(cells: pd.DataFrame) -> str | None:
+    """The note on learner cells whose greedy evaluation predates the tie rule."""
+    learners = cells[cells["kind"] == "learner"]
+    old = int(learners["final_tie_fraction"].isna().sum())
+    if not old:
+        return None
+    return (
+        f"**Greedy ties.** {old} of the {len(learners)} learner cells were evaluated under the "
+        "first-maximiser rule: where several actions shared the maximal preference, their "
+        "greedy evaluation took the first one listed, and the share of tied decisions was not "
+        "recorded (\"–\" under *greedy ties*). `protocol.md` now breaks such ties uniformly "
+        "at random from each evaluation episode's own seed; these cells keep their old "
+        "scores until they are run again.\n"
+    )
+
+
 def _metric_text(rows: pd.DataFrame) -> str:
     metric = rows["metric"].iat[0]
     direction = "higher" if rows["higher_is_better"].iat[0] else "lower"
@@ -203,8 +224,8 @@ def _env_table(rows: pd.DataFrame) -> str:
     header = ["row", "kind", "protocol"]
     if grid:
         header.append(" / ".join(sorted(set(rows["variant_key"]) - {""})))
-    header += ["final (greedy) mean [95% CI]", "IQM", "median", "stochastic", "seeds",
-               "iterations × m", "env steps / seed", "wall time / seed"]
+    header += ["final (greedy) mean [95% CI]", "greedy ties", "IQM", "median", "stochastic",
+               "seeds", "iterations × m", "env steps / seed", "wall time / seed"]
     lines = []
     for _, row in rows.iterrows():
         learner = row["kind"] == "learner"
@@ -213,6 +234,7 @@ def _env_table(rows: pd.DataFrame) -> str:
             line.append(row["variant"] or "–")
         line += [
             format_interval(row["mean"], row["ci_low"], row["ci_high"]),
+            _percent(row["tie_fraction"]),
             format_number(row["iqm"]),
             format_number(row["median"]),
             format_number(row["stochastic"]),
@@ -327,8 +349,12 @@ def leaderboard_markdown(
         f"seeds, `numpy.random.default_rng({seed})`), the IQM (25% trimmed mean, "
         "`scipy.stats.trim_mean(x, 0.25)`) and the median. Reference rows (controllers, the "
         "computed optimum) are not trained. Learner rows are ranked best first, grid rows "
-        "in grid order. The figures show the training curves (the mean of the m trajectories "
-        "sampled at each iteration) and the greedy evaluation curves with their 95% bands.\n",
+        "in grid order. *Greedy ties* is the share of the final greedy evaluation's "
+        "decisions at which several actions shared the maximal preference (broken uniformly "
+        "at random, `protocol.md`). The figures show the training curves (the mean of the m "
+        "trajectories sampled at each iteration) and the greedy evaluation curves with their "
+        "95% bands.\n",
+        *([note] if (note := _tie_rule_note(cells)) else []),
         *([f"## Summary: the classic domains (Figure 4)\n\n{glance}"]
           if (glance := figure4_summary(rows)) else []),
         _claims_section(verdicts),

@@ -268,6 +268,11 @@ def _check_evaluations(check: _Checker, document: dict[str, Any], config: dict[s
             check.get(result, "mean", f"{prefix}{mode}.", "number")
             check.numbers(check.get(result, "per_episode", f"{prefix}{mode}.", "list"),
                           f"{prefix}{mode}.per_episode")
+            if mode == "greedy" and "tie_fraction" in result:
+                ties = check.get(result, "tie_fraction", f"{prefix}{mode}.", "number")
+                if not 0.0 <= ties <= 1.0:
+                    check.fail(f"{prefix}{mode}.tie_fraction",
+                               f"is {ties!r}, expected a fraction in [0, 1]")
     if config["kind"] == "learner" and previous != config["iterations"]:
         check.fail(
             "evaluations",
@@ -284,7 +289,9 @@ class Results:
     """The result files as tables; ``row`` (a string) names a cell's leaderboard row.
 
     - ``cells``: one row per cell: its row fields, display names, seed, budget, metric,
-      final greedy and stochastic scores, env steps, wall time, policy file and path.
+      final greedy and stochastic scores, the final greedy evaluation's tie fraction (NaN
+      where it was not recorded: a reference row, or a learner evaluated before the tie
+      rule of ``protocol.md``), env steps, wall time, policy file and path.
     - ``training``: one row per cell and iteration: ``value`` is the iteration's mean
       headline metric over its m sampled trajectories (the training curve).
     - ``evaluations``: one row per cell and evaluation: ``greedy``, ``stochastic`` means.
@@ -372,6 +379,7 @@ def load_results(
             "metric": document["metric"],
             "higher_is_better": document["higher_is_better"],
             "final": float(final["greedy"]["mean"]),
+            "final_tie_fraction": float(final["greedy"].get("tie_fraction", float("nan"))),
             "final_stochastic": (
                 float("nan") if final["stochastic"] is None else float(final["stochastic"]["mean"])
             ),

@@ -90,7 +90,8 @@ def document(
     """A result document whose last greedy evaluation mean is exactly ``final``.
 
     A learner's training curve and evaluations move geometrically from ``start`` to
-    ``final`` with a little seeded noise; a reference row has one evaluation only."""
+    ``final`` with a little seeded noise, 5% of its greedy decisions ties; a reference row
+    has one evaluation only."""
     env_id, seed = cell_config["env_id"], cell_config["seed"]
     metric, higher = METRICS[env_id]
     rng = np.random.default_rng([seed, len(cell_config["label"]), int(final)])
@@ -117,7 +118,8 @@ def document(
             level = final if t == iterations else start * (final / start) ** (t / iterations) * 1.1
             evaluations.append({
                 "iteration": t,
-                "greedy": {"mean": level, "per_episode": _episodes(level, 1.0)},
+                "greedy": {"mean": level, "per_episode": _episodes(level, 1.0),
+                           "tie_fraction": 0.05},
                 "stochastic": {"mean": level * 1.05, "per_episode": _episodes(level * 1.05, 1.0)},
             })
     else:

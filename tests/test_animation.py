@@ -92,12 +92,13 @@ def test_the_report_draws_the_best_kept_pacman_policy(tmp_path):
     report = write_report(results, out)
     gif = out / "figures" / "pacman.gif"
     assert gif in report.figures
-    policy = animation.learner_policy(agents.load(tmp_path / "pacman.json"))
+    learner = agents.load(tmp_path / "pacman.json")
     seeds = range(1_000_000, 1_000_000 + animation.CANDIDATE_GAMES)
-    scores = [s.score for s in (animation.play_ticks(policy, seed, **JUNCTION, every=0)
-                                for seed in seeds)]
+    scores = [s.score for s in (
+        animation.play_ticks(animation.learner_policy(learner, seed), seed, **JUNCTION, every=0)
+        for seed in seeds)]
     median = sorted(zip(scores, seeds, strict=True))[(len(scores) - 1) // 2][1]
-    game = animation.play_ticks(policy, median, **JUNCTION)
+    game = animation.play_ticks(animation.learner_policy(learner, median), median, **JUNCTION)
     assert game.score == scores[median - 1_000_000]
     markdown = report.markdown.read_text()
     assert f"{best[1]}, seed {best[2]} (the best final greedy score" in markdown

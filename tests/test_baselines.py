@@ -70,7 +70,8 @@ def test_save_and_load_round_trip_exactly_through_agents_load(name, tmp_path):
         loaded.behaviour_probabilities(states), learner.behaviour_probabilities(states)
     )
     assert np.array_equal(
-        loaded.act(states, deterministic=True), learner.act(states, deterministic=True)
+        loaded.act(states, deterministic=True, rng=np.random.default_rng(0)),
+        learner.act(states, deterministic=True, rng=np.random.default_rng(0)),
     )
     assert np.allclose(learner.behaviour_probabilities(states).sum(axis=1), 1.0, atol=1e-12)
 

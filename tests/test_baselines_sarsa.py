@@ -96,7 +96,8 @@ def test_sarsa_learns_corridor_and_mountain_car(tmp_path):
         loaded.behaviour_probabilities(states), car.behaviour_probabilities(states)
     )
     assert np.array_equal(
-        loaded.act(states, deterministic=True), car.act(states, deterministic=True)
+        loaded.act(states, deterministic=True, rng=np.random.default_rng(0)),
+        car.act(states, deterministic=True, rng=np.random.default_rng(0)),
     )
     assert loaded.alpha == car.alpha < 1.0
 

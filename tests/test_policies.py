@@ -42,7 +42,8 @@ def test_gibbs_behaviour_mixes_epsilon_uniformly():
     preferences = np.array([[0.0, np.log(3.0)]])
     beta = GibbsFamily(0.2).distribution(preferences)
     assert np.allclose(beta, [[0.8 * 0.25 + 0.1, 0.8 * 0.75 + 0.1]], atol=1e-15)
-    assert GibbsFamily(0.2).greedy(preferences).tolist() == [1]
+    actions, tied = GibbsFamily(0.2).greedy(preferences, np.array([0.99]))
+    assert actions.tolist() == [1] and tied.tolist() == [False]
 
 
 def test_draws_follow_the_distribution_and_store_the_drawn_probability():
@@ -67,7 +68,26 @@ def test_epsilon_greedy_splits_the_greedy_mass_among_ties():
     beta = EpsilonGreedyFamily(0.1).distribution(np.array([[1.0, 1.0, 0.0], [0.0, 2.0, 1.0]]))
     assert np.allclose(beta, [[0.45 + 0.1 / 3, 0.45 + 0.1 / 3, 0.1 / 3],
                               [0.1 / 3, 0.9 + 0.1 / 3, 0.1 / 3]])
-    assert EpsilonGreedyFamily(0.1).greedy(np.array([[1.0, 1.0, 0.0]])).tolist() == [0]
+    tie = np.array([[1.0, 1.0, 0.0]])
+    assert EpsilonGreedyFamily(0.1).greedy(tie, np.array([0.49]))[0].tolist() == [0]
+    assert EpsilonGreedyFamily(0.1).greedy(tie, np.array([0.5]))[0].tolist() == [1]
+
+
+@pytest.mark.parametrize("family", [GibbsFamily(0.0), GibbsFamily(0.1, "greedy"),
+                                    EpsilonGreedyFamily(0.1)])
+def test_the_greedy_action_breaks_ties_uniformly_by_the_rows_uniforms(family):
+    # protocol.md: the mode; among c maximisers (to the last bit) the k-th, k = floor(u·c).
+    preferences = np.array([[2.0, 0.5, 2.0, 2.0], [0.0, 1.0, np.nextafter(1.0, 0.0), 0.0]])
+    uniforms = np.array([0.5, 0.99])
+    actions, tied = family.greedy(preferences, uniforms)
+    assert actions.tolist() == [2, 1] and tied.tolist() == [True, False]
+    constant = np.zeros((30000, 4))
+    actions, tied = family.greedy(constant, np.random.default_rng(3).random(30000))
+    assert tied.all()
+    # 30,000 rows: each frequency's standard error is 0.0025.
+    assert np.allclose(np.bincount(actions, minlength=4) / 30000, 0.25, atol=0.01)
+    with pytest.raises(ValueError, match=r"invalid tie_uniforms of shape \(3,\): expected"):
+        family.greedy(preferences, np.zeros(3))
 
 
 def test_gaussian_density_and_eq4_gradient():
@@ -94,7 +114,8 @@ def test_gaussian_samples_are_clipped_to_the_box_and_greedy_is_the_mean():
     assert actions.max() == 1.0 and (actions <= 1.0).all()
     assert 0.9 < actions.mean() < 0.99
     assert np.allclose(density, family.probabilities(preferences, actions))
-    assert family.greedy(np.array([[1.7], [0.3]])).tolist() == [[1.0], [0.3]]
+    actions, tied = family.greedy(np.array([[1.7], [0.3]]), np.zeros(2))
+    assert actions.tolist() == [[1.0], [0.3]] and not tied.any()
 
 
 def test_softmax_is_shift_invariant_and_stable():

@@ -309,7 +309,8 @@ def test_save_load_round_trip_gives_identical_probabilities(tmp_path):
     assert np.array_equal(
         loaded.behaviour_probabilities(probe), learner.behaviour_probabilities(probe)
     )
-    assert np.array_equal(loaded.act(probe, deterministic=True), learner.act(probe, True))
+    assert np.array_equal(loaded.act(probe, True, np.random.default_rng(0)),
+                          learner.act(probe, True, np.random.default_rng(0)))
     assert not list(tmp_path.glob(".*tmp"))
 
 

@@ -18,7 +18,7 @@ from pb_bench.aggregate import row_table
 from pb_bench.claims import evaluate_claims
 from pb_bench.cli import main
 from pb_bench.figures import greedy_map
-from pb_bench.report import write_report
+from pb_bench.report import leaderboard_markdown, write_report
 from pb_bench.report_data import ResultFileError, config_hash, load_results
 
 import report_fixture as fx
@@ -70,19 +70,19 @@ def test_table_numbers_are_the_hand_computed_ones(reported):
     # n = 3 is the mean, and the 95% interval is [95, 105]: every one of the 27 resamples
     # is equally likely, the all-95 and all-105 ones (1/27 each) fill the 2.5% tails.
     cells = _table_line(markdown[mountain_car:], "PolicyBoost (default)")
-    assert cells[1:] == ["learner", "paper", "100 [95.0, 105]", "100", "100", "105", "3",
-                         "8 × 50", cells[9], "11.0 s"]
+    assert cells[1:] == ["learner", "paper", "100 [95.0, 105]", "5.0%", "100", "100", "105",
+                         "3", "8 × 50", cells[10], "11.0 s"]
     assert stats.bootstrap_ci([95.0, 100.0, 105.0]) == (95.0, 105.0)
     cells = _table_line(markdown[mountain_car:], "PolicyBoost (default)", "authors")
-    assert cells[3:5] == ["140 [130, 150]", "140"]
+    assert cells[3:6] == ["140 [130, 150]", "5.0%", "140"]
     cells = _table_line(markdown[mountain_car:], "random")
-    assert cells[1:8] == ["controller", "paper", "1,950 [1,950, 1,951]", "1,950", "1,950",
+    assert cells[1:9] == ["controller", "paper", "1,950 [1,950, 1,951]", "–", "1,950", "1,950",
                           "1,950", "2"]
     cells = _table_line(markdown[mountain_car:], "optimum")
     assert cells[3] == "86.1 [86.1, 86.1]"
     acrobot = markdown.index("`Acrobot-PB-v0`", mountain_car)
     cells = _table_line(markdown[acrobot:], "NPPG (tuned)")
-    assert cells[3:6] == ["350 [300, 400]", "350", "350"]
+    assert cells[3:7] == ["350 [300, 400]", "5.0%", "350", "350"]
     # The env steps per seed are the files' own: the mean over the three seeds.
     results = load_results(reported / "results")
     part = results.cells[(results.cells["figure"] == "fig4")
@@ -92,7 +92,7 @@ def test_table_numbers_are_the_hand_computed_ones(reported):
     steps = part["env_steps"].mean()
     expected = f"{steps / 1e3:.0f} k" if steps >= 1e4 else f"{steps:,.0f}"
     cells = _table_line(markdown[mountain_car:], "PolicyBoost (default)")
-    assert cells[9] == expected
+    assert cells[10] == expected
 
 
 def test_grid_rows_in_grid_order(reported):
@@ -232,8 +232,14 @@ def test_policies_png_from_saved_learners(tmp_path):
     # The map is the learner's greedy action at each grid state.
     actions, extents = greedy_map(saved[fx.MOUNTAIN_CAR].act, fx.MOUNTAIN_CAR)
     assert actions.shape == (160, 240) and extents == [(-1.2, 0.6), (-0.07, 0.07)]
-    state = np.array([[np.linspace(-1.2, 0.6, 240)[17], np.linspace(-0.07, 0.07, 160)[101]]])
-    assert actions[101, 17] == saved[fx.MOUNTAIN_CAR].act(state, deterministic=True)[0]
+    positions, velocities = np.meshgrid(np.linspace(-1.2, 0.6, 240), np.linspace(-0.07, 0.07, 160))
+    states = np.column_stack((positions.ravel(), velocities.ravel()))
+    assert states[101 * 240 + 17].tolist() == [np.linspace(-1.2, 0.6, 240)[17],
+                                               np.linspace(-0.07, 0.07, 160)[101]]
+    expected = saved[fx.MOUNTAIN_CAR].act(states, deterministic=True,
+                                          rng=np.random.default_rng(0))
+    assert actions[101, 17] == expected[101 * 240 + 17]
+    assert np.array_equal(actions.ravel(), expected)
     corridor, _ = greedy_map(saved[fx.CORRIDOR].act, fx.CORRIDOR)
     assert corridor.shape == (1, 400) and set(np.unique(corridor)) <= {0, 1}
 
@@ -278,6 +284,11 @@ def _rewrite(path: Path, document: dict, name: str | None = None) -> Path:
             {**d["evaluations"][0], "greedy": {"mean": "30", "per_episode": []}},
             *d["evaluations"][1:]]},
          "field 'evaluations[0].greedy.mean' is '30', expected a number"),
+        (lambda d: {**d, "evaluations": [
+            {**d["evaluations"][0], "greedy": {**d["evaluations"][0]["greedy"],
+                                               "tie_fraction": 1.5}},
+            *d["evaluations"][1:]]},
+         "field 'evaluations[0].greedy.tie_fraction' is 1.5, expected a fraction in [0, 1]"),
         (lambda d: {**d, "policy_file": "fig4/absent.policy.json"},
          "field 'policy_file' is 'fig4/absent.policy.json', not a file in the results directory"),
     ],
@@ -403,3 +414,31 @@ def test_a_protocol_without_policyboosts_defaults_is_not_judged(tmp_path):
 def _claims_of(results_dir: Path, cells: list[dict]) -> dict[tuple[str, str], str]:
     _write(results_dir, cells)
     return _claims(results_dir)
+
+
+def test_greedy_ties_are_shown_and_cells_before_the_tie_rule_are_named(tmp_path):
+    cells = [c for c in fx.fixture_cells(seeds=2, iterations=4) if c["config"]["figure"] == "fig4"]
+    old = next(c for c in cells if c["config"]["env_id"] == fx.ACROBOT
+               and c["config"]["label"] == "NPPG (tuned)" and c["config"]["seed"] == 1)
+    del old["evaluations"][-1]["greedy"]["tie_fraction"]
+    _write(tmp_path, cells)
+    results = load_results(tmp_path)
+    rows = row_table(results, resamples=200)
+    text = leaderboard_markdown(results, rows, evaluate_claims(rows, results, 200), "results",
+                                False, 200)
+    learners = sum(c["config"]["kind"] == "learner" for c in cells)
+    assert f"**Greedy ties.** 1 of the {learners} learner cells were evaluated under the " \
+           "first-maximiser rule" in text
+    acrobot = text.index("`Acrobot-PB-v0`", text.index("## Figure 4"))
+    # One seed of the row without its fraction: the row's mean is not known.
+    assert _table_line(text[acrobot:], "NPPG (tuned)")[4] == "–"
+    assert _table_line(text[acrobot:], "PolicyBoost (default)")[4] == "5.0%"
+    old["evaluations"][-1]["greedy"]["tie_fraction"] = 0.25
+    _write(tmp_path, [old])
+    results = load_results(tmp_path)
+    rows = row_table(results, resamples=200)
+    text = leaderboard_markdown(results, rows, evaluate_claims(rows, results, 200), "results",
+                                False, 200)
+    assert "**Greedy ties.**" not in text
+    assert _table_line(text[text.index("`Acrobot-PB-v0`", text.index("## Figure 4")):],
+                       "NPPG (tuned)")[4] == "15.0%"
