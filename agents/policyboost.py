@@ -129,6 +129,12 @@ from agents.tree_policy import TreePolicyLearner, check_action_features
 from pb_core.checks import check_choice, check_number, check_positive_int
 from pb_core.trajectory import Trajectory
 
+AUTO_MIN_LEAF_FRACTIONS = {"gibbs": 0.002, "gaussian": 0.25}
+"""``min_leaf_fraction="auto"`` by policy family: the best of the ablation study over
+discrete actions (``benchmarks/policyboost_study.py``), and over continuous actions the
+leaves that let the helicopter learn (``benchmarks/helicopter.py``; leaves of 0.2% keep
+it hovering about 8 steps)."""
+
 OBJECTIVES = ("centralised", "ranking")
 BASELINES = ("importance", "mean")
 LABEL_SCALINGS = ("max_abs", "running_max", "none")
@@ -247,7 +253,11 @@ class PolicyBoost(TreePolicyLearner):
     - ``label_scaling``: ``"max_abs"`` (the authors' code: by the iteration's largest
       label), ``"running_max"`` (by the run's largest label so far) or ``"none"``;
     - ``min_leaf_fraction``: the smallest leaf of a tree, as a fraction of the training
-      examples (see :mod:`agents.potential`; the paper does not state one);
+      examples (see :mod:`agents.potential`; the paper does not state one), or ``"auto"``
+      (the default): the policy family's, :data:`AUTO_MIN_LEAF_FRACTIONS`, 0.002 for the
+      Gibbs policy over discrete actions and 0.25 for the Gaussian over a ``Box``, whose
+      labels are noisy example by example (``agents/configs/policyboost.toml``), so that
+      one configuration serves every env;
     - ``prune_fraction`` in [0, 0.9]: the share of each tree's examples held out for
       reduced-error pruning (:mod:`agents.pruning`; 0: no pruning; the authors' WEKA
       REPTrees held out a third);
@@ -262,6 +272,7 @@ class PolicyBoost(TreePolicyLearner):
     """
 
     name: ClassVar[str] = "policyboost"
+    auto_min_leaf_fractions: ClassVar[dict[str, float]] = AUTO_MIN_LEAF_FRACTIONS
     data_arguments: ClassVar[tuple[str, ...]] = ("demonstrations",)
     initial_potential: ClassVar[float] = 1.0  # Algorithm 1 line 2: Ψ0(s, a) = 1
     random_streams: ClassVar[int] = 2  # tree building, the reservoir
@@ -279,7 +290,7 @@ class PolicyBoost(TreePolicyLearner):
         objective: str = "ranking",
         baseline: str = "mean",
         label_scaling: str = "max_abs",
-        min_leaf_fraction: float = 0.002,
+        min_leaf_fraction: float | str = "auto",
         prune_fraction: float = 0.0,
         action_features: str | list[list[int]] | None = None,
         num_threads: int = 1,
@@ -295,9 +306,14 @@ class PolicyBoost(TreePolicyLearner):
         self.objective = check_choice("objective", objective, OBJECTIVES)
         self.baseline = check_choice("baseline", baseline, BASELINES)
         self.label_scaling = check_choice("label_scaling", label_scaling, LABEL_SCALINGS)
-        self.min_leaf_fraction = check_number(
-            "min_leaf_fraction", min_leaf_fraction, 0.0, 1.0, open_low=True
-        )
+        if isinstance(min_leaf_fraction, str):
+            self.min_leaf_fraction = check_choice(
+                "min_leaf_fraction", min_leaf_fraction, ("auto",), " or a number > 0 and <= 1"
+            )
+        else:
+            self.min_leaf_fraction = check_number(
+                "min_leaf_fraction", min_leaf_fraction, 0.0, 1.0, open_low=True
+            )
         self.prune_fraction = check_number("prune_fraction", prune_fraction, 0.0, 0.9)
         self.num_threads = check_positive_int("num_threads", num_threads)
         self.action_features = check_action_features(action_features)

@@ -63,7 +63,7 @@ class TreePolicyLearner(BatchLearner):
     sampling: str
     width: float
     tree_depth: int
-    min_leaf_fraction: float
+    min_leaf_fraction: float | str
     prune_fraction: float
     num_threads: int
     family: PolicyFamily
@@ -74,10 +74,17 @@ class TreePolicyLearner(BatchLearner):
         """Whether the policy is over a continuous (``Box``) action space."""
         return isinstance(self.potential, VectorTreePotential)
 
-    def _tree_settings(self) -> dict[str, Any]:
+    auto_min_leaf_fractions: ClassVar[dict[str, float] | None] = None
+    """A learner that takes ``min_leaf_fraction="auto"``: the fraction by policy family."""
+
+    def _tree_settings(self, family: str) -> dict[str, Any]:
+        """The trees' settings under the policy ``family`` (``"gibbs"``, ``"gaussian"``)."""
+        min_leaf_fraction = self.min_leaf_fraction
+        if min_leaf_fraction == "auto" and self.auto_min_leaf_fractions is not None:
+            min_leaf_fraction = self.auto_min_leaf_fractions[family]
         return {
             "max_depth": self.tree_depth,
-            "min_leaf_fraction": self.min_leaf_fraction,
+            "min_leaf_fraction": min_leaf_fraction,
             "num_threads": self.num_threads,
             "prune_fraction": self.prune_fraction,
         }
@@ -87,7 +94,7 @@ class TreePolicyLearner(BatchLearner):
             n_actions,
             initial_value=self.initial_potential,
             action_columns=action_columns,
-            **self._tree_settings(),
+            **self._tree_settings("gibbs"),
         )
         self.family = GibbsFamily(self.epsilon, self.sampling)
 
@@ -107,7 +114,9 @@ class TreePolicyLearner(BatchLearner):
         return action_feature_columns(action_features, n_actions, width)
 
     def _continuous_policy(self, low: np.ndarray, high: np.ndarray) -> None:
-        self.potential = VectorTreePotential(len(low), initial_value=0.0, **self._tree_settings())
+        self.potential = VectorTreePotential(
+            len(low), initial_value=0.0, **self._tree_settings("gaussian")
+        )
         self.family = GaussianFamily(self.width, low, high, self.epsilon)
 
     def _check_env(self, env: Any) -> None:

@@ -216,7 +216,7 @@ def fit_floor(width: int, rows: int, noise: bool, repeats: int = 20) -> float:
     and 3 actions, the median of ``repeats`` (module docstring, Part 4): labels that one
     split fits (the fixed cost of a fit), or noise (a tree of the most leaves)."""
     rng = np.random.default_rng(0)
-    settings = {**agents.make("policyboost")._tree_settings(), "prune_fraction": 0.0}
+    settings = {**agents.make("policyboost")._tree_settings("gibbs"), "prune_fraction": 0.0}
     potential = TreePotential(3, **settings)
     inputs = potential.features(rng.random((rows, width)), rng.integers(0, 3, rows))
     labels = rng.normal(size=rows) if noise else np.where(inputs[:, 0] > 0.5, 1.0, -1.0)

@@ -196,9 +196,11 @@ def test_a_box_the_learners_cannot_cover_is_refused():
 
 @pytest.mark.slow
 def test_policyboost_learns_to_hover_longer():
-    """The default configuration on the helicopter (issue: from about 6 hovering steps to
-    at least 30 within 15 iterations, fixed seed; the authors' code does that in 5)."""
-    learner = agents.make("policyboost", config="default", env_id=HELICOPTER)
+    """The plain constructor, the default configuration, on the helicopter (issue: from
+    about 6 hovering steps to at least 30 within 15 iterations, fixed seed; the authors'
+    code does that in 5). Measured: 84 at iteration 15, where leaves of the discrete
+    policy's 0.2% hovered 8."""
+    learner = agents.make("policyboost")
     history = learner.learn(HELICOPTER, 15, seed=0)
     assert history[0].mean_metric < 10
     assert max(r.mean_metric for r in history) >= 30

@@ -452,8 +452,9 @@ def test_the_named_configurations_are_what_the_paper_and_the_authors_ran():
     assert agents.make("policyboost", config="action_features").get_params() == {
         **PolicyBoost().get_params(), "action_features": "env",
     }
-    # One configuration for every discrete domain (the paper's claim); the continuous
-    # policy of the helicopter has its own leaves and pools (its table, pinned here).
+    # One configuration for every discrete domain (the paper's claim); of the helicopter's
+    # continuous policy only the authors' has its own table: their continuous code filled
+    # no pools (pinned here).
     for config in available("policyboost"):
         for env_id in ("CorridorWorld-PB-v0", "MountainCar-PB-v0", "Acrobot-PB-v0", "PacMan-PB-v0"):
             assert agents.make("policyboost", config=config).get_params() == agents.make(
@@ -463,10 +464,38 @@ def test_the_named_configurations_are_what_the_paper_and_the_authors_ran():
     assert named_params("policyboost", "authors", helicopter) == {
         **named_params("policyboost", "authors"), "pool_best": 0, "pool_uniform": 0,
     }
-    assert named_params("policyboost", "default", helicopter) == {
-        **named_params("policyboost", "default"), "min_leaf_fraction": 0.25,
-    }
     assert named_params("policyboost", "paper", helicopter) == named_params("policyboost", "paper")
+
+
+ENV_IDS = ("CorridorWorld-PB-v0", "MountainCar-PB-v0", "Acrobot-PB-v0", "HelicopterHover-PB-v0",
+           "PacMan-PB-v0")
+
+
+def test_one_default_configuration_serves_every_env_discrete_or_continuous():
+    from agents.configs import configured_envs, named_params
+
+    # No per-env table: the plain constructor, config="default" with or without an env id
+    # (what pb-bench train builds) are one learner on every env.
+    assert configured_envs("policyboost", "default") == ()
+    for env_id in ENV_IDS:
+        assert named_params("policyboost", "default", env_id) == named_params(
+            "policyboost", "default")
+        assert agents.make("policyboost", config="default", env_id=env_id).get_params() == (
+            PolicyBoost().get_params())
+    assert PolicyBoost().min_leaf_fraction == "auto"
+    # "auto" resolves by the policy family when learn starts.
+    leaves = {}
+    for env_id in ("CorridorWorld-PB-v0", "HelicopterHover-PB-v0"):
+        learner = PolicyBoost(n_trajectories=2)
+        learner.learn(env_id, 1, seed=0)
+        leaves[env_id] = (learner.continuous, learner.potential.min_leaf_fraction)
+    assert leaves == {"CorridorWorld-PB-v0": (False, 0.002), "HelicopterHover-PB-v0": (True, 0.25)}
+    assert PolicyBoost(min_leaf_fraction=0.01).min_leaf_fraction == 0.01
+    with pytest.raises(ValueError, match="invalid min_leaf_fraction 'big': expected one of "
+                                         "'auto' or a number > 0 and <= 1"):
+        PolicyBoost(min_leaf_fraction="big")
+    with pytest.raises(ValueError, match="invalid min_leaf_fraction 0: expected a number > 0"):
+        PolicyBoost(min_leaf_fraction=0)
 
 
 def test_a_pruned_potential_grows_smaller_trees_that_lightgbm_reads_the_same():
