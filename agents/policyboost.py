@@ -268,7 +268,8 @@ class PolicyBoost(TreePolicyLearner):
     - ``demonstrations``: trajectories put into Pool_best at line 1 (section 3.5).
 
     Algorithm 1 line by line: lines 1-2 are :meth:`_start`, line 4 is the sampling of
-    :meth:`agents.base.BatchLearner.learn`, lines 5-8 are :meth:`_update`.
+    :meth:`agents.base.BatchLearner._iteration` (:func:`agents.base.sample_trajectories`),
+    lines 5-8 are :meth:`_update`.
     """
 
     name: ClassVar[str] = "policyboost"
