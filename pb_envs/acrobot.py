@@ -202,6 +202,8 @@ class AcrobotEnv(ClassicEnv):
     ## Episode end
     Terminated when the tip height -(l1·cos θ1 + l2·cos(θ1 + θ2)) > 1; truncated after
     ``HORIZON`` = 2000 steps (``max_episode_steps`` of the registration).
+    A step after a termination is refused until ``reset``, in one line that changes
+    nothing (:mod:`pb_envs.stepping`); the truncation is ``TimeLimit``'s, unseen by the env.
 
     Scored by steps to goal: ``metadata["episode_scoring"]`` is
     :data:`pb_core.scoring.STEPS_TO_GOAL`. Every termination is the tip above the line, the goal;
@@ -224,7 +226,7 @@ class AcrobotEnv(ClassicEnv):
     :class:`pb_envs.classic.ClassicVectorEnv` documents.
 
     ## Version history
-    - v0: first version, the authors' semantics.
+    - v0: first version, the authors' semantics; a step after a termination is refused.
     """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 15}

@@ -63,6 +63,7 @@ from pb_core.scoring import STEPS_TO_GOAL, EpisodeScoring
 from pb_envs.actions import check_action, validated_actions
 from pb_envs.autoreset import checked_autoreset_mode, checked_reset_mask
 from pb_envs.rendering import PygameCanvas, check_render_mode
+from pb_envs.stepping import check_episode_running
 
 
 class BatchedDynamics:
@@ -138,6 +139,10 @@ class ClassicEnv(gym.Env[np.ndarray, Any]):
     """A single env running a :class:`BatchedDynamics` on a batch of one state.
 
     Its instance's metadata is the class's plus the dynamics' ``"episode_scoring"``.
+
+    A step after a termination is refused until ``reset`` (:mod:`pb_envs.stepping`); the
+    truncation at the horizon is the registration's ``TimeLimit``, which this env does
+    not see.
     """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"]}
@@ -155,9 +160,24 @@ class ClassicEnv(gym.Env[np.ndarray, Any]):
         self.action_space = dynamics.action_space
         self.render_mode = render_mode
         self.fixed_start = bool(fixed_start)
-        self.state: np.ndarray | None = None
+        self._state: np.ndarray | None = None
+        self._over = False
         self._fixed_start_state: np.ndarray | None = None
         self._canvas: PygameCanvas | None = None
+
+    @property
+    def state(self) -> np.ndarray | None:
+        """The current state, shape ``(d,)`` (None before the first reset).
+
+        Assigning a state places the env in it with its episode running, even after a
+        termination (tests and searches start from chosen states).
+        """
+        return self._state
+
+    @state.setter
+    def state(self, state: np.ndarray) -> None:
+        self._state = state
+        self._over = False
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
@@ -176,13 +196,13 @@ class ClassicEnv(gym.Env[np.ndarray, Any]):
         return self.dynamics.observe(states)[0], info
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        if self.state is None:
-            raise RuntimeError("call reset() before step()")
+        check_episode_running(self._state is not None, self._over)
         action = check_action(action, self.action_space, self.dynamics.clips_actions)
         next_states, rewards, terminated = self.dynamics.transition(
-            self.state[None], np.array([action], dtype=self.action_space.dtype), self.np_random
+            self._state[None], np.array([action], dtype=self.action_space.dtype), self.np_random
         )
-        self.state = next_states[0]
+        self._state = next_states[0]
+        self._over = bool(terminated[0])
         if self.render_mode == "human":
             self.render()
         observation = self.dynamics.observe(next_states)[0]

@@ -125,6 +125,8 @@ class CorridorWorldEnv(ClassicEnv):
     ## Episode end
     Terminated when x' <= 0 or x' >= 10; truncated after ``HORIZON`` = 200 steps
     (``max_episode_steps`` of the registration).
+    A step after a termination is refused until ``reset``, in one line that changes
+    nothing (:mod:`pb_envs.stepping`); the truncation is ``TimeLimit``'s, unseen by the env.
 
     Scored by steps to goal: ``metadata["episode_scoring"]`` is
     :data:`pb_core.scoring.STEPS_TO_GOAL`. Every termination is an exit, the goal;
@@ -144,7 +146,7 @@ class CorridorWorldEnv(ClassicEnv):
     :class:`pb_envs.classic.ClassicVectorEnv` documents.
 
     ## Version history
-    - v0: first version, the authors' semantics.
+    - v0: first version, the authors' semantics; a step after a termination is refused.
     """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 15}

@@ -626,6 +626,8 @@ class HelicopterHoverEnv(ClassicEnv):
     included). A crash sticks; the step's remaining sub-steps still run. Truncated after
     ``HORIZON`` = 6000 steps (``max_episode_steps`` of the registration; the vector
     env's clock).
+    A step after a termination is refused until ``reset``, in one line that changes
+    nothing (:mod:`pb_envs.stepping`); the truncation is ``TimeLimit``'s, unseen by the env.
 
     Scored by hovering steps: ``metadata["episode_scoring"]`` is
     :data:`pb_core.scoring.HOVERING_STEPS`: an episode scores its steps until it ended,
@@ -671,7 +673,7 @@ class HelicopterHoverEnv(ClassicEnv):
     :class:`pb_envs.classic.ClassicVectorEnv` documents.
 
     ## Version history
-    - v0: first version, the RL-Library semantics.
+    - v0: first version, the RL-Library semantics; a step after a crash is refused.
     """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 10}

@@ -151,6 +151,8 @@ class MountainCarEnv(ClassicEnv):
     ## Episode end
     Terminated when x' >= 0.5; truncated after ``HORIZON`` = 2000 steps
     (``max_episode_steps`` of the registration).
+    A step after a termination is refused until ``reset``, in one line that changes
+    nothing (:mod:`pb_envs.stepping`); the truncation is ``TimeLimit``'s, unseen by the env.
 
     Scored by steps to goal: ``metadata["episode_scoring"]`` is
     :data:`pb_core.scoring.STEPS_TO_GOAL`. Every termination is reaching the flag, the goal;
@@ -172,7 +174,7 @@ class MountainCarEnv(ClassicEnv):
     :class:`pb_envs.classic.ClassicVectorEnv` documents.
 
     ## Version history
-    - v0: first version, the authors' semantics.
+    - v0: first version, the authors' semantics; a step after a termination is refused.
     """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 30}

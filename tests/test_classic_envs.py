@@ -92,7 +92,10 @@ def test_mountain_car_matches_gymnasium_for_1000_steps():
     theirs.state = np.array([-0.5, 0.0])
     positions = []
     for action in actions:
-        observation, *_ = ours.step(int(action))
+        observation, _, terminated, *_ = ours.step(int(action))
+        if terminated:
+            # Past the goal too: placed in the state it reached, the env steps on from it.
+            ours.state = ours.state
         theirs.step(int(action))
         np.testing.assert_allclose(observation, theirs.state, rtol=0, atol=1e-12)
         positions.append(observation[0])

@@ -71,5 +71,8 @@ def test_any_state_of_the_space_steps_inside_the_space(env_id, fractions, action
     space = env.observation_space
     env.state = space.low + np.array(fractions[: space.shape[0]]) * (space.high - space.low)
     for action in actions:
-        observation, *_ = env.step(action)
+        observation, _, terminated, *_ = env.step(action)
         assert_inside(space, observation[None])
+        if terminated:
+            # Past the goal too: placed in the state it reached, the env steps on from it.
+            env.state = env.state

@@ -238,11 +238,13 @@ def test_the_step_reaching_the_horizon_is_rewarded_zero():
 
 def test_a_crash_sticks_and_the_quaternion_stays_unit_over_a_long_run():
     # Full rudder spins the helicopter at about 8.6 rad/s: it crashes on the attitude
-    # limit, and the unwrapped env keeps integrating (60,000 sub-steps) after the crash.
+    # limit, and the unwrapped env keeps integrating (60,000 sub-steps) after the crash,
+    # placed back in the state each step reached (it refuses a step after a termination).
     env = placed({}, seed=3)
     worst, crashed_at = 0.0, None
     for k in range(1, HORIZON + 1):
         _, _, terminated, _, info = env.step(np.array([0.0, 0.0, 1.0, 0.23]))
+        env.state = env.state
         if crashed_at is None and terminated:
             crashed_at = k
             assert info["crash"] == "attitude qw"
@@ -493,7 +495,7 @@ def test_fixed_start_changes_nothing_the_start_is_deterministic():
 def test_out_of_bound_actions_are_clipped_as_the_original():
     outside, clipped = np.array([2.0, -3.0, 0.5, 7.0]), np.array([1.0, -1.0, 0.5, 1.0])
     a, b = placed({}, seed=2), placed({}, seed=2)
-    for _ in range(3):
+    for _ in range(2):  # the second step crashes
         assert np.array_equal(a.step(outside)[0], b.step(clipped)[0])
     np.testing.assert_array_equal(a.state, b.state)
     np.testing.assert_array_equal(a.state[helicopter.ACTION :], clipped)

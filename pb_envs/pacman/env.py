@@ -27,6 +27,7 @@ from pb_envs.pacman.play import DECISIONS, action_masks, play
 from pb_envs.pacman.render import RENDER_FPS, PacManRenderer, RendersGameZero
 from pb_envs.pacman.state import LEVEL_TICKS, GameState
 from pb_envs.rendering import check_render_mode
+from pb_envs.stepping import check_episode_running
 
 """The vector env's autoreset modes (SAME_STEP would need the final observation in info)."""
 
@@ -97,6 +98,8 @@ class PacManEnv(RendersGameZero, gym.Env[np.ndarray, np.int64]):
     registration's ``max_episode_steps=4000`` (``TimeLimit``) counts steps: with
     ``decision="tick"`` it ends the episode on the same step as the level clock, with
     ``decision="junction"`` (at least one tick per step) it never binds first.
+    A step after the episode ended (terminated, or truncated by the level clock) is
+    refused until ``reset``, in one line that changes nothing (:mod:`pb_envs.stepping`).
 
     Clearing the level is the goal, a game over is not: ``info["goal_reached"]`` tells
     them apart. The episodes are scored by the game score
@@ -166,13 +169,10 @@ class PacManEnv(RendersGameZero, gym.Env[np.ndarray, np.int64]):
         return self._observe(self.game)[0], self._info(0)
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        if self.game is None:
-            raise RuntimeError("call reset() before step()")
+        check_episode_running(self.game is not None, self._over)
         # A plain int in range is the common case; anything else gets the space's test.
         if not (type(action) is int and 0 <= action < 5):
             check_action(action, self.action_space)
-        if self._over:
-            raise RuntimeError("the episode is over: call reset() before step()")
         s = self.game
         rewards, life_lost, ticks = play(
             s, np.array([action], dtype=np.int64), self.np_random, self.ghosts, self.decision
