@@ -1,11 +1,70 @@
-"""Acrobot as the PolicyBoost authors ran it (``Acrobot-PB-v0``); the manual is
-:class:`AcrobotEnv`'s docstring.
+"""Acrobot, as the PolicyBoost authors ran it (``Acrobot-PB-v0``).
 
-The transition is :func:`acrobot_transition`, compiled by numba (a runtime dependency
-for this): the four semi-implicit Euler sub-steps are about 200 arithmetic operations,
-which written as numpy operations on a batch cost about a microsecond each at the
-learners' batch sizes, more than Gymnasium's whole ``Acrobot-v1`` step per row. One
-compiled loop over the rows does them all in one call.
+## Description
+Two links hang from a pivot; the agent applies a torque at the joint between them
+and must swing the tip above a line one link length above the pivot. RL-Library
+semantics, as in the authors' experiments (spec: ``shared/specs/classic-domains.md``).
+
+## Action space
+``Discrete(3)``: torque τ = a - 1 in {-1, 0, +1} on the middle joint.
+
+## Observation space
+``Box([-π, -π, -4π, -9π], [π, π, 4π, 9π], (4,), float64)``: θ1, θ2, θ1_dot,
+θ2_dot, raw (θ1 = 0 hangs down; θ2 is relative to link 1).
+
+## Starting state
+Each of the four ~ U(-0.5, 0.5). With ``fixed_start=True`` one start state is drawn
+per seed and reused by every episode (the authors' protocol, see :mod:`pb_envs.classic`).
+
+## Dynamics
+m1 = m2 = 1, l1 = l2 = 1, lc1 = lc2 = 0.5, I1 = I2 = 1, g = 9.8. One step is 4
+sub-steps of dt = 0.05 (0.2 s per decision); each sub-step:
+
+    d1 = m1·lc1² + m2·(l1² + lc2² + 2·l1·lc2·cos θ2) + I1 + I2
+    d2 = m2·(lc2² + l1·lc2·cos θ2) + I2
+    φ2 = m2·lc2·g·cos(θ1 + θ2 - π/2)
+    φ1 = -m2·l1·lc2·θ2_dot²·sin θ2 ± 2·m2·l1·lc2·θ1_dot·θ2_dot·sin θ2
+         + (m1·lc1 + m2·l1)·g·cos(θ1 - π/2) + φ2
+    θ2_ddot = (τ + (d2/d1)·φ1 - m2·l1·lc2·θ1_dot²·sin θ2 - φ2) / (m2·lc2² + I2 - d2²/d1)
+    θ1_ddot = -(d2·θ2_ddot + φ1) / d1
+    θ1_dot += θ1_ddot·dt; θ2_dot += θ2_ddot·dt; θ1 += θ1_dot·dt; θ2 += θ2_dot·dt
+
+The ± is ``+`` with ``dynamics="authors"`` (the default, the authors' simulator)
+and ``-`` with ``dynamics="book"`` (Sutton & Barto). After the sub-steps θ1_dot is
+clipped to ±4π and θ2_dot to ±9π; if |θ2| > π then θ2 = sign(θ2)·π and θ2_dot = 0,
+and the same for θ1: angles are clamped, not wrapped.
+
+## Reward
+-1 for every step, +1 on the step that reaches the goal.
+
+## Episode end
+Terminated when the tip height -(l1·cos θ1 + l2·cos(θ1 + θ2)) > 1; truncated after
+``HORIZON`` = 2000 steps (``max_episode_steps`` of the registration). A step after a
+termination is refused until ``reset``, in one line that changes nothing
+(:mod:`pb_envs.stepping`); the truncation is ``TimeLimit``'s, which the env does not see.
+
+Scored by steps to goal: ``metadata["episode_scoring"]`` is
+:data:`pb_core.scoring.STEPS_TO_GOAL`. Every termination is the tip above the line, the goal;
+an episode scores its number of steps, the horizon if it was truncated first
+(lower is better).
+
+## Differences from Gymnasium's ``Acrobot-v1``
+Gymnasium integrates the book's dynamics with RK4 over one 0.2 s step, wraps the
+angles, observes (cos θ1, sin θ1, cos θ2, sin θ2, θ1_dot, θ2_dot), starts from
+U(-0.1, 0.1), rewards 0 at the goal and truncates at 500 steps. Here: the authors'
+semi-implicit Euler with 4 sub-steps, clamped angles, raw observations, U(-0.5, 0.5)
+starts, +1 at the goal, 2000 steps.
+
+## Vector env
+``gymnasium.make_vec(id, num_envs)`` returns the native :class:`AcrobotVectorEnv`:
+every row follows these equations and, with the same seed, ``num_envs=1``
+reproduces this env. Its ``autoreset_mode`` is ``AutoresetMode.NEXT_STEP`` (the
+default) or ``AutoresetMode.DISABLED`` (an ended row freezes until
+``reset(options={"reset_mask": mask})`` restarts it), as
+:class:`pb_envs.classic.ClassicVectorEnv` documents.
+
+## Version history
+- v0: first version, the authors' semantics; a step after a termination is refused.
 """
 
 from __future__ import annotations
@@ -35,10 +94,16 @@ HORIZON = 2000
 
 
 class AcrobotDynamics(BatchedDynamics):
-    """The batched equations of :class:`AcrobotEnv`'s docstring.
+    """The batched equations of the module docstring.
 
     ``variant="authors"`` has ``+2·m2·l1·lc2·θ1_dot·θ2_dot·sin θ2`` in φ1, as the
     authors' simulator; ``variant="book"`` has ``-2`` there, as Sutton & Barto.
+
+    The transition is :func:`acrobot_transition`, compiled by numba (a runtime dependency
+    for this): the four semi-implicit Euler sub-steps are about 200 arithmetic operations,
+    which written as numpy operations on a batch cost about a microsecond each at the
+    learners' batch sizes, more than Gymnasium's whole ``Acrobot-v1`` step per row. One
+    compiled loop over the rows does them all in one call.
     """
 
     observation_space = spaces.Box(
@@ -104,8 +169,8 @@ def acrobot_transition(
     """One step of every row not ``skipped``: the sub-steps, clips, clamps, goal test and
     reward (a skipped row: :meth:`BatchedDynamics.transition`).
 
-    The equations of :class:`AcrobotEnv`'s docstring, each evaluated as written there,
-    left to right (the order the hand-checked test steps follow).
+    The equations of the module docstring, each evaluated as written there, left to
+    right (the order the hand-checked test steps follow).
     """
     m1, m2, l1, lc1, lc2 = LINK_MASS_1, LINK_MASS_2, LINK_LENGTH_1, LINK_COM_1, LINK_COM_2
     i1, i2, g = LINK_MOI_1, LINK_MOI_2, GRAVITY
@@ -160,74 +225,7 @@ def acrobot_transition(
 
 
 class AcrobotEnv(ClassicEnv):
-    """Acrobot, as the PolicyBoost authors ran it (``Acrobot-PB-v0``).
-
-    ## Description
-    Two links hang from a pivot; the agent applies a torque at the joint between them
-    and must swing the tip above a line one link length above the pivot. RL-Library
-    semantics, as in the authors' experiments (spec: ``shared/specs/classic-domains.md``).
-
-    ## Action space
-    ``Discrete(3)``: torque τ = a - 1 in {-1, 0, +1} on the middle joint.
-
-    ## Observation space
-    ``Box([-π, -π, -4π, -9π], [π, π, 4π, 9π], (4,), float64)``: θ1, θ2, θ1_dot,
-    θ2_dot, raw (θ1 = 0 hangs down; θ2 is relative to link 1).
-
-    ## Starting state
-    Each of the four ~ U(-0.5, 0.5). With ``fixed_start=True`` one start state is drawn
-    per seed and reused by every episode (the authors' protocol, see :mod:`pb_envs.classic`).
-
-    ## Dynamics
-    m1 = m2 = 1, l1 = l2 = 1, lc1 = lc2 = 0.5, I1 = I2 = 1, g = 9.8. One step is 4
-    sub-steps of dt = 0.05 (0.2 s per decision); each sub-step:
-
-        d1 = m1·lc1² + m2·(l1² + lc2² + 2·l1·lc2·cos θ2) + I1 + I2
-        d2 = m2·(lc2² + l1·lc2·cos θ2) + I2
-        φ2 = m2·lc2·g·cos(θ1 + θ2 - π/2)
-        φ1 = -m2·l1·lc2·θ2_dot²·sin θ2 ± 2·m2·l1·lc2·θ1_dot·θ2_dot·sin θ2
-             + (m1·lc1 + m2·l1)·g·cos(θ1 - π/2) + φ2
-        θ2_ddot = (τ + (d2/d1)·φ1 - m2·l1·lc2·θ1_dot²·sin θ2 - φ2) / (m2·lc2² + I2 - d2²/d1)
-        θ1_ddot = -(d2·θ2_ddot + φ1) / d1
-        θ1_dot += θ1_ddot·dt; θ2_dot += θ2_ddot·dt; θ1 += θ1_dot·dt; θ2 += θ2_dot·dt
-
-    The ± is ``+`` with ``dynamics="authors"`` (the default, the authors' simulator)
-    and ``-`` with ``dynamics="book"`` (Sutton & Barto). After the sub-steps θ1_dot is
-    clipped to ±4π and θ2_dot to ±9π; if |θ2| > π then θ2 = sign(θ2)·π and θ2_dot = 0,
-    and the same for θ1: angles are clamped, not wrapped.
-
-    ## Reward
-    -1 for every step, +1 on the step that reaches the goal.
-
-    ## Episode end
-    Terminated when the tip height -(l1·cos θ1 + l2·cos(θ1 + θ2)) > 1; truncated after
-    ``HORIZON`` = 2000 steps (``max_episode_steps`` of the registration).
-    A step after a termination is refused until ``reset``, in one line that changes
-    nothing (:mod:`pb_envs.stepping`); the truncation is ``TimeLimit``'s, unseen by the env.
-
-    Scored by steps to goal: ``metadata["episode_scoring"]`` is
-    :data:`pb_core.scoring.STEPS_TO_GOAL`. Every termination is the tip above the line, the goal;
-    an episode scores its number of steps, the horizon if it was truncated first
-    (lower is better).
-
-    ## Differences from Gymnasium's ``Acrobot-v1``
-    Gymnasium integrates the book's dynamics with RK4 over one 0.2 s step, wraps the
-    angles, observes (cos θ1, sin θ1, cos θ2, sin θ2, θ1_dot, θ2_dot), starts from
-    U(-0.1, 0.1), rewards 0 at the goal and truncates at 500 steps. Here: the authors'
-    semi-implicit Euler with 4 sub-steps, clamped angles, raw observations, U(-0.5, 0.5)
-    starts, +1 at the goal, 2000 steps.
-
-    ## Vector env
-    ``gymnasium.make_vec(id, num_envs)`` returns the native :class:`AcrobotVectorEnv`:
-    every row follows these equations and, with the same seed, ``num_envs=1``
-    reproduces this env. Its ``autoreset_mode`` is ``AutoresetMode.NEXT_STEP`` (the
-    default) or ``AutoresetMode.DISABLED`` (an ended row freezes until
-    ``reset(options={"reset_mask": mask})`` restarts it), as
-    :class:`pb_envs.classic.ClassicVectorEnv` documents.
-
-    ## Version history
-    - v0: first version, the authors' semantics; a step after a termination is refused.
-    """
+    """Acrobot (``Acrobot-PB-v0``); the manual is the module docstring."""
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 15}
 
@@ -240,7 +238,7 @@ class AcrobotEnv(ClassicEnv):
 
 
 class AcrobotVectorEnv(ClassicVectorEnv):
-    """``num_envs`` Acrobots stepped together; see :class:`AcrobotEnv`."""
+    """``num_envs`` Acrobots stepped together; the manual is the module docstring."""
 
     metadata: ClassVar[dict[str, Any]] = {**ClassicVectorEnv.metadata, "render_fps": 15}
 

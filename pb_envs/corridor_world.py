@@ -1,9 +1,55 @@
-"""Corridor World as the PolicyBoost authors ran it (``CorridorWorld-PB-v0``); the manual is
-:class:`CorridorWorldEnv`'s docstring.
+"""Corridor World, as the PolicyBoost authors ran it (``CorridorWorld-PB-v0``).
 
-The transition is :func:`corridor_transition`, compiled by numba (a runtime dependency
-for this, see :mod:`pb_envs.classic`); its noise ε is drawn by numpy from the env's
-generator before the call, one standard normal per simulated row in row order.
+## Description
+A one-dimensional corridor [0, 10] with an exit at both ends; the agent starts near
+the middle and must leave by either exit. From the NPPG paper (Kersting & Driessens
+2008), as the PolicyBoost authors coded it (spec: ``shared/specs/classic-domains.md``).
+
+## Action space
+``Discrete(2)``: 0 = move left, 1 = move right.
+
+## Observation space
+``Box([-1], [11], (1,), float64)``: the position x. Every non-terminal position lies
+in [0, 10]; the position of the exiting step can overshoot an end by the step's
+noise, and is reported clipped to [-1, 11]. The clip binds only when the noise draw
+exceeds 4σ on an exiting step (probability below 3.2e-5 per episode), changes only
+that terminal observation, and the exit test uses the unclipped position.
+
+## Starting state
+x0 ~ U(4, 6). With ``fixed_start=True`` one start state is drawn per seed and reused
+by every episode (the authors' protocol, see :mod:`pb_envs.classic`).
+
+## Transition
+    x' = x + 0.2·d + 0.2·ε,   d = -1 (left) or +1 (right),   ε ~ N(0, 1)
+
+## Reward
+-1 for every step that does not end the episode, 0 on the step that exits.
+
+## Episode end
+Terminated when x' <= 0 or x' >= 10; truncated after ``HORIZON`` = 200 steps
+(``max_episode_steps`` of the registration). A step after a termination is
+refused until ``reset``, in one line that changes nothing (:mod:`pb_envs.stepping`);
+the truncation is ``TimeLimit``'s, which the env does not see.
+
+Scored by steps to goal: ``metadata["episode_scoring"]`` is
+:data:`pb_core.scoring.STEPS_TO_GOAL`. Every termination is an exit, the goal;
+an episode scores its number of steps, the horizon if it was truncated first
+(lower is better).
+
+## Differences from other versions
+Gymnasium has no Corridor World. The NPPG paper's corridor is the same task; this is
+the authors' coding of it (their noise, start range and rewards).
+
+## Vector env
+``gymnasium.make_vec(id, num_envs)`` returns the native :class:`CorridorWorldVectorEnv`:
+every row follows these equations and, with the same seed, ``num_envs=1``
+reproduces this env. Its ``autoreset_mode`` is ``AutoresetMode.NEXT_STEP`` (the
+default) or ``AutoresetMode.DISABLED`` (an ended row freezes until
+``reset(options={"reset_mask": mask})`` restarts it), as
+:class:`pb_envs.classic.ClassicVectorEnv` documents.
+
+## Version history
+- v0: first version, the authors' semantics; a step after a termination is refused.
 """
 
 from __future__ import annotations
@@ -27,7 +73,12 @@ HORIZON = 200
 
 
 class CorridorWorldDynamics(BatchedDynamics):
-    """The batched equations of :class:`CorridorWorldEnv`'s docstring."""
+    """The batched equations of the module docstring.
+
+    The transition is :func:`corridor_transition`, compiled by numba (a runtime dependency
+    for this, see :mod:`pb_envs.classic`); its noise ε is drawn by numpy from the env's
+    generator before the call, one standard normal per simulated row in row order.
+    """
 
     observation_space = spaces.Box(
         np.array([OBSERVATION_LOW]), np.array([OBSERVATION_HIGH]), dtype=np.float64
@@ -73,8 +124,8 @@ def corridor_transition(
     states: np.ndarray, actions: np.ndarray, noise: np.ndarray, skipped: np.ndarray | None
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """One step of every row not ``skipped``, the k-th of them taking the standard normal
-    draw ε = ``noise[k]``: the transition, exit test and reward of
-    :class:`CorridorWorldEnv`'s docstring (a skipped row: :meth:`BatchedDynamics.transition`)."""
+    draw ε = ``noise[k]``: the transition, exit test and reward of the module docstring
+    (a skipped row: :meth:`BatchedDynamics.transition`)."""
     next_states = np.empty_like(states)
     rewards = np.empty(len(states))
     terminated = np.empty(len(states), dtype=np.bool_)
@@ -95,59 +146,7 @@ def corridor_transition(
 
 
 class CorridorWorldEnv(ClassicEnv):
-    """Corridor World, as the PolicyBoost authors ran it (``CorridorWorld-PB-v0``).
-
-    ## Description
-    A one-dimensional corridor [0, 10] with an exit at both ends; the agent starts near
-    the middle and must leave by either exit. From the NPPG paper (Kersting & Driessens
-    2008), as the PolicyBoost authors coded it (spec: ``shared/specs/classic-domains.md``).
-
-    ## Action space
-    ``Discrete(2)``: 0 = move left, 1 = move right.
-
-    ## Observation space
-    ``Box([-1], [11], (1,), float64)``: the position x. Every non-terminal position lies
-    in [0, 10]; the position of the exiting step can overshoot an end by the step's
-    noise, and is reported clipped to [-1, 11]. The clip binds only when the noise draw
-    exceeds 4σ on an exiting step (probability below 3.2e-5 per episode), changes only
-    that terminal observation, and the exit test uses the unclipped position.
-
-    ## Starting state
-    x0 ~ U(4, 6). With ``fixed_start=True`` one start state is drawn per seed and reused
-    by every episode (the authors' protocol, see :mod:`pb_envs.classic`).
-
-    ## Transition
-        x' = x + 0.2·d + 0.2·ε,   d = -1 (left) or +1 (right),   ε ~ N(0, 1)
-
-    ## Reward
-    -1 for every step that does not end the episode, 0 on the step that exits.
-
-    ## Episode end
-    Terminated when x' <= 0 or x' >= 10; truncated after ``HORIZON`` = 200 steps
-    (``max_episode_steps`` of the registration).
-    A step after a termination is refused until ``reset``, in one line that changes
-    nothing (:mod:`pb_envs.stepping`); the truncation is ``TimeLimit``'s, unseen by the env.
-
-    Scored by steps to goal: ``metadata["episode_scoring"]`` is
-    :data:`pb_core.scoring.STEPS_TO_GOAL`. Every termination is an exit, the goal;
-    an episode scores its number of steps, the horizon if it was truncated first
-    (lower is better).
-
-    ## Differences from other versions
-    Gymnasium has no Corridor World. The NPPG paper's corridor is the same task; this is
-    the authors' coding of it (their noise, start range and rewards).
-
-    ## Vector env
-    ``gymnasium.make_vec(id, num_envs)`` returns the native :class:`CorridorWorldVectorEnv`:
-    every row follows these equations and, with the same seed, ``num_envs=1``
-    reproduces this env. Its ``autoreset_mode`` is ``AutoresetMode.NEXT_STEP`` (the
-    default) or ``AutoresetMode.DISABLED`` (an ended row freezes until
-    ``reset(options={"reset_mask": mask})`` restarts it), as
-    :class:`pb_envs.classic.ClassicVectorEnv` documents.
-
-    ## Version history
-    - v0: first version, the authors' semantics; a step after a termination is refused.
-    """
+    """Corridor World (``CorridorWorld-PB-v0``); the manual is the module docstring."""
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 15}
 
@@ -156,7 +155,7 @@ class CorridorWorldEnv(ClassicEnv):
 
 
 class CorridorWorldVectorEnv(ClassicVectorEnv):
-    """``num_envs`` corridors stepped together; see :class:`CorridorWorldEnv`."""
+    """``num_envs`` corridors stepped together; the manual is the module docstring."""
 
     metadata: ClassVar[dict[str, Any]] = {**ClassicVectorEnv.metadata, "render_fps": 15}
 

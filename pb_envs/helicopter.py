@@ -1,16 +1,123 @@
-"""Helicopter hovering as the PolicyBoost authors ran it (``HelicopterHover-PB-v0``); the
-manual is :class:`HelicopterHoverEnv`'s docstring.
+"""Helicopter hovering, as in the PolicyBoost authors' experiments (``HelicopterHover-PB-v0``).
 
-The transition is :func:`helicopter_transition`, compiled by numba (a runtime dependency
-for this, see :mod:`pb_envs.classic`): ten Euler sub-steps of quaternion algebra are
-several hundred arithmetic operations per row, which one compiled loop over the rows does
-in one call. Its noise ε is drawn by numpy from the env's generator before the call, six
-standard normals per simulated row (u, v, w, p, q, r) in row order.
+## Description
+Keep a simulated helicopter hovering at the origin for 6000 steps (10 minutes of
+flight). The simulator of the RL-Competition 2008/2009 helicopter-hovering domain, a
+model of a Stanford autonomous helicopter near hover learned by Abbeel, Ganapathi &
+Ng (2006), in the semantics of the RL-Library Java version the authors used (paper
+section 4.3; spec: ``shared/specs/helicopter.md``).
 
-The state rows hold more than the spec's physical state: the columns ``STEP`` (k),
-``CRASH`` (0 in flight, else 1 + the index in :data:`CRASH_CAUSES` of the first limit
-crossed), ``HOVERED`` (the steps begun in flight) and ``ACTION`` (the last action as
-clipped, for the rendering).
+## Action space
+``Box(-1, 1, (4,), float64)``: a0 aileron (roll), a1 elevator (pitch), a2 rudder
+(yaw), a3 collective (up/down). An action outside [-1, 1] is clipped into it, as the
+original simulator did (the envs accept any finite real array of shape (4,); a wrong
+shape, NaN or ±inf is a one-line ``ValueError`` that changes nothing). The state
+keeps the clipped action for the rendering.
+
+## Observation space
+``Box((12,), float64)``, in this order, each clipped to its bound: u, v, w, the
+velocity in the body frame R(Q)ᵀv (±5 m/s); x, y, z, the position error in the body
+frame R(Q)ᵀp (±20 m); p, q, r, the angular rates (±12.566 rad/s, the original's
+4·3.1415); qx, qy, qz, the quaternion's vector part (±1). Velocity first, then
+position: the RL-Library order (RLPy swaps them, and re-signs some). qw and the
+noise are hidden: the observation is not Markov.
+
+## Starting state
+At rest at the origin, level: v = p = ω = 0, Q = (0, 0, 0, 1), noise n = 0, k = 0.
+The start is deterministic, so ``fixed_start`` (accepted, as by every env: see
+:mod:`pb_envs.classic`) changes nothing, and a reset draws no random number.
+
+## Dynamics
+State: world-frame (north-east-down, z down) velocity v and position p, body angular
+rates ω = (p, q, r), the unit quaternion Q = (qx, qy, qz, qw) (scalar last, Hamilton
+product; R(Q)x = vec(Q ⊗ (x, 0) ⊗ Q*) turns a body vector into the world frame), a
+hidden noise n (one per u, v, w, p, q, r) and the step counter k. Once per step,
+before the sub-steps, with ε_i ~ N(0, 1) from the env's generator (six per step,
+in the order u, v, w, p, q, r)::
+
+    n_i ← 0.8·n_i + 0.2·2·σ_i·noise_scale·ε_i,  σ = (0.1941, 0.2975, 0.6058,
+                                                     0.1508, 0.2492, 0.0734)
+
+then 10 explicit Euler sub-steps of dt = 0.01 s (0.1 s per step), each in this order::
+
+    1. p ← p + dt·v
+    2. u_b = R(Q)ᵀv,  W_b = R(Q)ᵀW
+    3. f = (-0.18·(u_b,x + W_b,x) + n1,
+            -0.43·(u_b,y + W_b,y) - 0.54 + n2,
+            -0.49·u_b,z - 42.15·a3 + n3)
+    4. v ← v + dt·(R(Q)f + (0, 0, 9.81))
+    5. Q ← Q ⊗ δQ(dt·ω):  θ = dt·ω, φ = |θ|,
+       δQ = (sin(φ/2)·θ/φ, cos(φ/2)) if φ >= 1e-4 else (θ/2, sqrt(1 - |θ/2|²));
+       no renormalisation (Q stays unit to rounding)
+    6. ω ← ω + dt·(-(12.78, 10.12, 8.16)·ω + (33.04·a0, -33.32·a1, 70.54·a2)
+                   + (n4, n5, n6))
+    7. crash check (below)
+
+then k ← k + 1. W is the wind, 0 by default (``wind``, below).
+
+## Reward
+Not crashed: -(|v|² + |p|² + |ω|² + qx² + qy² + qz²) of the world-frame state after
+the step. On a crash: -1748.7801·(6000 - k), the worst per-step reward (3·20² +
+3·12.566² + 3·5² + (1 - cos²15°)) for every step the crash leaves. The step on which
+k reaches 6000 is terminal in the original and gets that same formula: its reward is
+0, not the quadratic cost. (Only with a ``max_episode_steps`` above 6000 do steps
+with k > 6000 exist: they are past the original's episode and are rewarded 0 too.)
+
+## Episode end
+Terminated on a crash: after any sub-step, |pN| > 20 or |pE| > 20 (the original never
+tests the altitude pD, and neither does this env), any |v component| > 5, any
+|rate| > 12.566, or |qw| < cos 15° (a rotation of more than 30° from level, yaw
+included). A crash sticks; the step's remaining sub-steps still run. Truncated after
+``HORIZON`` = 6000 steps (``max_episode_steps`` of the registration; the vector
+env's clock). A step after a crash is refused until ``reset``, in one line that
+changes nothing (:mod:`pb_envs.stepping`); the truncation is ``TimeLimit``'s, which
+the env does not see.
+
+Scored by hovering steps: ``metadata["episode_scoring"]`` is
+:data:`pb_core.scoring.HOVERING_STEPS`: an episode scores its steps until it ended,
+at most 6000 (higher is better). A crash is a termination, not a goal.
+
+## Info
+``info["hovering_steps"]``: the steps taken so far that began in flight (the crash
+step included), which is the episode's score. On the crashing step,
+``info["crash"]``: the first limit crossed (the earliest sub-step's, and within it
+the first in the order above): ``"position pN"``, ``"position pE"``,
+``"velocity vN"``, ``"velocity vE"``, ``"velocity vD"``, ``"rate p"``,
+``"rate q"``, ``"rate r"`` or ``"attitude qw"``. The vector env's info holds them
+as arrays with their masks (``_hovering_steps``, every row; ``_crash``, the rows
+that crashed at this step: the others hold None).
+
+## Arguments
+- ``noise_scale`` (1.0): a finite number >= 0 multiplying σ; 0 turns the noise off,
+  and then no random number is ever drawn (the runs are deterministic whatever the
+  seed).
+- ``wind`` (None: no wind): ``(w0, w1)``, two numbers in [-1, 1], for the
+  competition's constant wind W = 5·(w0, w1, 0) m/s (north, east).
+- ``fixed_start`` (False), ``render_mode`` (None, ``"human"`` or ``"rgb_array"``).
+
+## Rendering
+The position from above (north up, east right) and from the side (north right,
+altitude up), each ±20 m with the crash limits in red; an attitude indicator (roll
+and pitch) with a heading tape; the four controls as bars from -1 to 1; the step,
+the hovering steps, and the crash cause once crashed (:mod:`pb_envs.helicopter_render`).
+10 frames per second (0.1 s of flight per step) in ``human`` mode.
+
+## Differences from other versions
+RLPy's port halves the noise, uses a velocity limit of 10, reorders and re-signs the
+observation, leaves qz out of the reward and discretises the actions; other Java
+ports (RLPark, RLLib) integrate with a 10 times too large time step. This env follows
+the RL-Library version. Gymnasium has no helicopter.
+
+## Vector env
+``gymnasium.make_vec(id, num_envs)`` returns the native :class:`HelicopterHoverVectorEnv`:
+every row follows these equations and, with the same seed, ``num_envs=1``
+reproduces this env. Its ``autoreset_mode`` is ``AutoresetMode.NEXT_STEP`` (the
+default) or ``AutoresetMode.DISABLED`` (an ended row freezes until
+``reset(options={"reset_mask": mask})`` restarts it), as
+:class:`pb_envs.classic.ClassicVectorEnv` documents.
+
+## Version history
+- v0: first version, the RL-Library semantics; a step after a crash is refused.
 """
 
 from __future__ import annotations
@@ -51,8 +158,10 @@ CRASH_STEP_COST = (
 # env's default.
 HORIZON = 6000
 
-# State columns: v (3), p (3), ω (3), Q (4, scalar last), noise n (6), then the bookkeeping
-# of the module docstring.
+# State columns: v (3), p (3), ω (3), Q (4, scalar last), noise n (6), then what the
+# spec's physical state lacks: STEP (k), CRASH (0 in flight, else 1 + the index in
+# CRASH_CAUSES of the first limit crossed), HOVERED (the steps begun in flight) and
+# ACTION (4: the last action as clipped, for the rendering).
 VELOCITY, POSITION, RATE, QUATERNION, NOISE = 0, 3, 6, 9, 13
 STEP, CRASH, HOVERED, ACTION = 19, 20, 21, 22
 STATE_SIZE = 26
@@ -102,7 +211,15 @@ def checked_wind(wind: Any) -> np.ndarray:
 
 
 class HelicopterDynamics(BatchedDynamics):
-    """The batched equations of :class:`HelicopterHoverEnv`'s docstring."""
+    """The batched equations of the module docstring.
+
+    The transition is :func:`helicopter_transition`, compiled by numba (a runtime
+    dependency for this, see :mod:`pb_envs.classic`): ten Euler sub-steps of quaternion
+    algebra are several hundred arithmetic operations per row, which one compiled loop
+    over the rows does in one call. Its noise ε is drawn by numpy from the env's
+    generator before the call, six standard normals per simulated row (u, v, w, p, q, r)
+    in row order. A state row is laid out as the column constants above it say.
+    """
 
     observation_space = spaces.Box(-OBSERVATION_BOUNDS, OBSERVATION_BOUNDS, dtype=np.float64)
     action_space = spaces.Box(-1.0, 1.0, (4,), np.float64)
@@ -220,9 +337,8 @@ def helicopter_transition(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """One step of every row not ``skipped``, the k-th of them taking the six standard
     normals ``shocks[k]``: the noise update, the ten sub-steps with their crash checks, and
-    the reward of :class:`HelicopterHoverEnv`'s docstring (a skipped row:
-    :meth:`BatchedDynamics.transition`). ``noise_gain`` is 0.2·2·σ·noise_scale, ``wind``
-    the world-frame W.
+    the reward of the module docstring (a skipped row: :meth:`BatchedDynamics.transition`).
+    ``noise_gain`` is 0.2·2·σ·noise_scale, ``wind`` the world-frame W.
 
     The sub-steps follow the spec's order and each formula is evaluated as written there,
     left to right.
@@ -353,127 +469,7 @@ def helicopter_observations(states: np.ndarray) -> np.ndarray:
 
 
 class HelicopterHoverEnv(ClassicEnv):
-    """Helicopter hovering, as in the PolicyBoost authors' experiments (``HelicopterHover-PB-v0``).
-
-    ## Description
-    Keep a simulated helicopter hovering at the origin for 6000 steps (10 minutes of
-    flight). The simulator of the RL-Competition 2008/2009 helicopter-hovering domain, a
-    model of a Stanford autonomous helicopter near hover learned by Abbeel, Ganapathi &
-    Ng (2006), in the semantics of the RL-Library Java version the authors used (paper
-    section 4.3; spec: ``shared/specs/helicopter.md``).
-
-    ## Action space
-    ``Box(-1, 1, (4,), float64)``: a0 aileron (roll), a1 elevator (pitch), a2 rudder
-    (yaw), a3 collective (up/down). An action outside [-1, 1] is clipped into it, as the
-    original simulator did (the envs accept any finite real array of shape (4,); a wrong
-    shape, NaN or ±inf is a one-line ``ValueError`` that changes nothing). The state
-    keeps the clipped action for the rendering.
-
-    ## Observation space
-    ``Box((12,), float64)``, in this order, each clipped to its bound: u, v, w, the
-    velocity in the body frame R(Q)ᵀv (±5 m/s); x, y, z, the position error in the body
-    frame R(Q)ᵀp (±20 m); p, q, r, the angular rates (±12.566 rad/s, the original's
-    4·3.1415); qx, qy, qz, the quaternion's vector part (±1). Velocity first, then
-    position: the RL-Library order (RLPy swaps them, and re-signs some). qw and the
-    noise are hidden: the observation is not Markov.
-
-    ## Starting state
-    At rest at the origin, level: v = p = ω = 0, Q = (0, 0, 0, 1), noise n = 0, k = 0.
-    The start is deterministic, so ``fixed_start`` (accepted, as by every env: see
-    :mod:`pb_envs.classic`) changes nothing, and a reset draws no random number.
-
-    ## Dynamics
-    State: world-frame (north-east-down, z down) velocity v and position p, body angular
-    rates ω = (p, q, r), the unit quaternion Q = (qx, qy, qz, qw) (scalar last, Hamilton
-    product; R(Q)x = vec(Q ⊗ (x, 0) ⊗ Q*) turns a body vector into the world frame), a
-    hidden noise n (one per u, v, w, p, q, r) and the step counter k. Once per step,
-    before the sub-steps, with ε_i ~ N(0, 1) from the env's generator (six per step,
-    in the order u, v, w, p, q, r)::
-
-        n_i ← 0.8·n_i + 0.2·2·σ_i·noise_scale·ε_i,  σ = (0.1941, 0.2975, 0.6058,
-                                                         0.1508, 0.2492, 0.0734)
-
-    then 10 explicit Euler sub-steps of dt = 0.01 s (0.1 s per step), each in this order::
-
-        1. p ← p + dt·v
-        2. u_b = R(Q)ᵀv,  W_b = R(Q)ᵀW
-        3. f = (-0.18·(u_b,x + W_b,x) + n1,
-                -0.43·(u_b,y + W_b,y) - 0.54 + n2,
-                -0.49·u_b,z - 42.15·a3 + n3)
-        4. v ← v + dt·(R(Q)f + (0, 0, 9.81))
-        5. Q ← Q ⊗ δQ(dt·ω):  θ = dt·ω, φ = |θ|,
-           δQ = (sin(φ/2)·θ/φ, cos(φ/2)) if φ >= 1e-4 else (θ/2, sqrt(1 - |θ/2|²));
-           no renormalisation (Q stays unit to rounding)
-        6. ω ← ω + dt·(-(12.78, 10.12, 8.16)·ω + (33.04·a0, -33.32·a1, 70.54·a2)
-                       + (n4, n5, n6))
-        7. crash check (below)
-
-    then k ← k + 1. W is the wind, 0 by default (``wind``, below).
-
-    ## Reward
-    Not crashed: -(|v|² + |p|² + |ω|² + qx² + qy² + qz²) of the world-frame state after
-    the step. On a crash: -1748.7801·(6000 - k), the worst per-step reward (3·20² +
-    3·12.566² + 3·5² + (1 - cos²15°)) for every step the crash leaves. The step on which
-    k reaches 6000 is terminal in the original and gets that same formula: its reward is
-    0, not the quadratic cost. (Only with a ``max_episode_steps`` above 6000 do steps
-    with k > 6000 exist: they are past the original's episode and are rewarded 0 too.)
-
-    ## Episode end
-    Terminated on a crash: after any sub-step, |pN| > 20 or |pE| > 20 (the original never
-    tests the altitude pD, and neither does this env), any |v component| > 5, any
-    |rate| > 12.566, or |qw| < cos 15° (a rotation of more than 30° from level, yaw
-    included). A crash sticks; the step's remaining sub-steps still run. Truncated after
-    ``HORIZON`` = 6000 steps (``max_episode_steps`` of the registration; the vector
-    env's clock).
-    A step after a termination is refused until ``reset``, in one line that changes
-    nothing (:mod:`pb_envs.stepping`); the truncation is ``TimeLimit``'s, unseen by the env.
-
-    Scored by hovering steps: ``metadata["episode_scoring"]`` is
-    :data:`pb_core.scoring.HOVERING_STEPS`: an episode scores its steps until it ended,
-    at most 6000 (higher is better). A crash is a termination, not a goal.
-
-    ## Info
-    ``info["hovering_steps"]``: the steps taken so far that began in flight (the crash
-    step included), which is the episode's score. On the crashing step,
-    ``info["crash"]``: the first limit crossed (the earliest sub-step's, and within it
-    the first in the order above): ``"position pN"``, ``"position pE"``,
-    ``"velocity vN"``, ``"velocity vE"``, ``"velocity vD"``, ``"rate p"``,
-    ``"rate q"``, ``"rate r"`` or ``"attitude qw"``. The vector env's info holds them
-    as arrays with their masks (``_hovering_steps``, every row; ``_crash``, the rows
-    that crashed at this step: the others hold None).
-
-    ## Arguments
-    - ``noise_scale`` (1.0): a finite number >= 0 multiplying σ; 0 turns the noise off,
-      and then no random number is ever drawn (the runs are deterministic whatever the
-      seed).
-    - ``wind`` (None: no wind): ``(w0, w1)``, two numbers in [-1, 1], for the
-      competition's constant wind W = 5·(w0, w1, 0) m/s (north, east).
-    - ``fixed_start`` (False), ``render_mode`` (None, ``"human"`` or ``"rgb_array"``).
-
-    ## Rendering
-    The position from above (north up, east right) and from the side (north right,
-    altitude up), each ±20 m with the crash limits in red; an attitude indicator (roll
-    and pitch) with a heading tape; the four controls as bars from -1 to 1; the step,
-    the hovering steps, and the crash cause once crashed. 10 frames per second (0.1 s
-    of flight per step) in ``human`` mode.
-
-    ## Differences from other versions
-    RLPy's port halves the noise, uses a velocity limit of 10, reorders and re-signs the
-    observation, leaves qz out of the reward and discretises the actions; other Java
-    ports (RLPark, RLLib) integrate with a 10 times too large time step. This env follows
-    the RL-Library version. Gymnasium has no helicopter.
-
-    ## Vector env
-    ``gymnasium.make_vec(id, num_envs)`` returns the native :class:`HelicopterHoverVectorEnv`:
-    every row follows these equations and, with the same seed, ``num_envs=1``
-    reproduces this env. Its ``autoreset_mode`` is ``AutoresetMode.NEXT_STEP`` (the
-    default) or ``AutoresetMode.DISABLED`` (an ended row freezes until
-    ``reset(options={"reset_mask": mask})`` restarts it), as
-    :class:`pb_envs.classic.ClassicVectorEnv` documents.
-
-    ## Version history
-    - v0: first version, the RL-Library semantics; a step after a crash is refused.
-    """
+    """Helicopter hovering (``HelicopterHover-PB-v0``); the manual is the module docstring."""
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
 
@@ -490,7 +486,7 @@ class HelicopterHoverEnv(ClassicEnv):
 
 
 class HelicopterHoverVectorEnv(ClassicVectorEnv):
-    """``num_envs`` helicopters stepped together; see :class:`HelicopterHoverEnv`."""
+    """``num_envs`` helicopters stepped together; the manual is the module docstring."""
 
     metadata: ClassVar[dict[str, Any]] = {**ClassicVectorEnv.metadata, "render_fps": 10}
 

@@ -1,5 +1,4 @@
-"""Drawing one state of Helicopter Hover (:mod:`pb_envs.helicopter`) with pygame, as
-Ms. Pac-Man's drawing lives in :mod:`pb_envs.pacman.render`.
+"""Drawing one state of Helicopter Hover (:mod:`pb_envs.helicopter`) with pygame.
 
 One 900 x 570 frame (the dynamics' ``screen_size``): the position from above (north up,
 east right) and from the side (north right, altitude up), each ±20 m with gridlines

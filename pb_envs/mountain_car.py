@@ -1,10 +1,59 @@
-"""Mountain Car as the PolicyBoost authors ran it (``MountainCar-PB-v0``); the manual is
-:class:`MountainCarEnv`'s docstring.
+"""Mountain Car, as the PolicyBoost authors ran it (``MountainCar-PB-v0``).
 
-The transition is :func:`mountain_car_transition`, compiled by numba (a runtime
-dependency for this): written as numpy operations, its dozen operations cost about a
-microsecond each at the learners' batch sizes; one compiled loop over the rows does
-them all in one call, in the operation order of Gymnasium's ``MountainCarEnv``.
+## Description
+An under-powered car sits in a valley between two hills and must reach the flag on
+the right hill. Its engine cannot climb the slope directly: it has to swing back and
+forth to build momentum. From Moore (1990), in the semantics of the RL-Library code
+that the paper's experiments ran on (spec: ``shared/specs/classic-domains.md``).
+
+## Action space
+``Discrete(3)``: 0 = push left, 1 = no push, 2 = push right.
+
+## Observation space
+``Box([-1.2, -0.07], [0.6, 0.07], (2,), float64)``: position x and velocity v, raw
+(no feature engineering, the paper's point). float64, so that the dynamics equal
+Gymnasium's float64 internal state exactly.
+
+## Starting state
+x0 ~ U(-0.75, -0.25), v0 ~ U(-0.025, 0.025) (the authors' ``-0.5 + 0.5·(U - 0.5)``
+and ``0.05·(U - 0.5)``). With ``fixed_start=True`` one start state is drawn per seed
+and reused by every episode (the authors' protocol, see :mod:`pb_envs.classic`).
+
+## Transition (in this order)
+    v' = clip(v + (a - 1)·0.001 - 0.0025·cos(3x), -0.07, 0.07)
+    x' = clip(x + v', -1.2, 0.6)
+    if x' == -1.2 and v' < 0: v' = 0
+
+## Reward
+-1 for every step, +1 on the step that reaches the goal.
+
+## Episode end
+Terminated when x' >= 0.5; truncated after ``HORIZON`` = 2000 steps
+(``max_episode_steps`` of the registration). A step after a termination is
+refused until ``reset``, in one line that changes nothing (:mod:`pb_envs.stepping`);
+the truncation is ``TimeLimit``'s, which the env does not see.
+
+Scored by steps to goal: ``metadata["episode_scoring"]`` is
+:data:`pb_core.scoring.STEPS_TO_GOAL`. Every termination is reaching the flag, the goal;
+an episode scores its number of steps, the horizon if it was truncated first
+(lower is better).
+
+## Differences from Gymnasium's ``MountainCar-v0``
+Same equations and constants (force 0.001, gravity 0.0025), so a test compares the
+two step by step. Different: the start distribution (Gymnasium: x0 ~ U(-0.6, -0.4),
+v0 = 0), the goal (Gymnasium also asks v >= 0, we do not), the goal reward (+1, not
+-1), the horizon (2000, not 200) and the observation dtype (float64, not float32).
+
+## Vector env
+``gymnasium.make_vec(id, num_envs)`` returns the native :class:`MountainCarVectorEnv`:
+every row follows these equations and, with the same seed, ``num_envs=1``
+reproduces this env. Its ``autoreset_mode`` is ``AutoresetMode.NEXT_STEP`` (the
+default) or ``AutoresetMode.DISABLED`` (an ended row freezes until
+``reset(options={"reset_mask": mask})`` restarts it), as
+:class:`pb_envs.classic.ClassicVectorEnv` documents.
+
+## Version history
+- v0: first version, the authors' semantics; a step after a termination is refused.
 """
 
 from __future__ import annotations
@@ -29,7 +78,13 @@ HORIZON = 2000
 
 
 class MountainCarDynamics(BatchedDynamics):
-    """The batched equations of the module docstring."""
+    """The batched equations of the module docstring.
+
+    The transition is :func:`mountain_car_transition`, compiled by numba (a runtime
+    dependency for this): written as numpy operations, its dozen operations cost about a
+    microsecond each at the learners' batch sizes; one compiled loop over the rows does
+    them all in one call, in the operation order of Gymnasium's ``MountainCarEnv``.
+    """
 
     observation_space = spaces.Box(
         np.array([MIN_POSITION, -MAX_SPEED]), np.array([MAX_POSITION, MAX_SPEED]), dtype=np.float64
@@ -119,63 +174,7 @@ def mountain_car_transition(
 
 
 class MountainCarEnv(ClassicEnv):
-    """Mountain Car, as the PolicyBoost authors ran it (``MountainCar-PB-v0``).
-
-    ## Description
-    An under-powered car sits in a valley between two hills and must reach the flag on
-    the right hill. Its engine cannot climb the slope directly: it has to swing back and
-    forth to build momentum. From Moore (1990), in the semantics of the RL-Library code
-    that the paper's experiments ran on (spec: ``shared/specs/classic-domains.md``).
-
-    ## Action space
-    ``Discrete(3)``: 0 = push left, 1 = no push, 2 = push right.
-
-    ## Observation space
-    ``Box([-1.2, -0.07], [0.6, 0.07], (2,), float64)``: position x and velocity v, raw
-    (no feature engineering, the paper's point). float64, so that the dynamics equal
-    Gymnasium's float64 internal state exactly.
-
-    ## Starting state
-    x0 ~ U(-0.75, -0.25), v0 ~ U(-0.025, 0.025) (the authors' ``-0.5 + 0.5·(U - 0.5)``
-    and ``0.05·(U - 0.5)``). With ``fixed_start=True`` one start state is drawn per seed
-    and reused by every episode (the authors' protocol, see :mod:`pb_envs.classic`).
-
-    ## Transition (in this order)
-        v' = clip(v + (a - 1)·0.001 - 0.0025·cos(3x), -0.07, 0.07)
-        x' = clip(x + v', -1.2, 0.6)
-        if x' == -1.2 and v' < 0: v' = 0
-
-    ## Reward
-    -1 for every step, +1 on the step that reaches the goal.
-
-    ## Episode end
-    Terminated when x' >= 0.5; truncated after ``HORIZON`` = 2000 steps
-    (``max_episode_steps`` of the registration).
-    A step after a termination is refused until ``reset``, in one line that changes
-    nothing (:mod:`pb_envs.stepping`); the truncation is ``TimeLimit``'s, unseen by the env.
-
-    Scored by steps to goal: ``metadata["episode_scoring"]`` is
-    :data:`pb_core.scoring.STEPS_TO_GOAL`. Every termination is reaching the flag, the goal;
-    an episode scores its number of steps, the horizon if it was truncated first
-    (lower is better).
-
-    ## Differences from Gymnasium's ``MountainCar-v0``
-    Same equations and constants (force 0.001, gravity 0.0025), so a test compares the
-    two step by step. Different: the start distribution (Gymnasium: x0 ~ U(-0.6, -0.4),
-    v0 = 0), the goal (Gymnasium also asks v >= 0, we do not), the goal reward (+1, not
-    -1), the horizon (2000, not 200) and the observation dtype (float64, not float32).
-
-    ## Vector env
-    ``gymnasium.make_vec(id, num_envs)`` returns the native :class:`MountainCarVectorEnv`:
-    every row follows these equations and, with the same seed, ``num_envs=1``
-    reproduces this env. Its ``autoreset_mode`` is ``AutoresetMode.NEXT_STEP`` (the
-    default) or ``AutoresetMode.DISABLED`` (an ended row freezes until
-    ``reset(options={"reset_mask": mask})`` restarts it), as
-    :class:`pb_envs.classic.ClassicVectorEnv` documents.
-
-    ## Version history
-    - v0: first version, the authors' semantics; a step after a termination is refused.
-    """
+    """Mountain Car (``MountainCar-PB-v0``); the manual is the module docstring."""
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 30}
 
@@ -184,7 +183,7 @@ class MountainCarEnv(ClassicEnv):
 
 
 class MountainCarVectorEnv(ClassicVectorEnv):
-    """``num_envs`` Mountain Cars stepped together; see :class:`MountainCarEnv`."""
+    """``num_envs`` Mountain Cars stepped together; the manual is the module docstring."""
 
     metadata: ClassVar[dict[str, Any]] = {**ClassicVectorEnv.metadata, "render_fps": 30}
 

@@ -1,6 +1,90 @@
-"""Ms. Pac-Man vs random ghosts, first level (``PacMan-PB-v0``): the Gymnasium env and its
-native vector env, adapters over the game of :mod:`~pb_envs.pacman.play`; the manual is
-:class:`PacManEnv`'s docstring."""
+"""Ms. Pac-Man vs random ghosts, first level (``PacMan-PB-v0``).
+
+## Description
+A headless, seedable reimplementation of the first level (maze A) of the Ms. Pac-Man
+vs Ghosts simulator (Essex, v6.2) with its random ghosts, the setting of the paper's
+section 4.4 (spec: ``shared/specs/pacman.md``). Ms. Pac-Man moves on a graph of 1,292
+nodes; four ghosts leave their lair after 40, 60, 80 and 100 ticks; a power pill
+makes them edible for 200 ticks. The raw game is ``env.unwrapped.game``, a
+:class:`~pb_envs.pacman.state.GameState` of one game (positions, pills, timers).
+
+## Action space
+``Discrete(5)`` in the simulator's order: 0 UP, 1 RIGHT, 2 DOWN, 3 LEFT, 4 NEUTRAL
+(keep going). A move into a wall is replaced by her last direction if that is
+possible, else she stands still (and, as in the simulator, forgets her direction:
+NEUTRAL then keeps her still); reversing is always allowed.
+
+## Observation space
+``obs_type="features"`` (default): ``Box(0, 1, (25,), float32)``, per direction
+UP/RIGHT/DOWN/LEFT whether it is legal and the scaled shortest-path distance through
+that first move to the nearest pill, power pill, non-edible ghost and edible ghost,
+then the remaining edible time and her heading (layout:
+:mod:`pb_envs.pacman.observations`). ``metadata["action_features"]`` names each
+action's columns (a direction's block and heading bit; none for NEUTRAL), for
+learners that read a state per action. ``obs_type="grid"``: ``Box(0, 1, (9, 31, 28),
+uint8)`` tile planes: walls, pills, power pills, Ms. Pac-Man, each ghost, edible
+ghosts.
+
+## Starting state
+Always the same: Ms. Pac-Man 2 units right of tile (13, 23), facing LEFT, 3 lives,
+all 224 pills, the ghosts in the lair. The randomness is in the ghosts.
+
+## Transition
+One tick, in the spec's order: she moves one node; eats the pill there (+10) or the
+power pill (+50: the ghosts outside the lair turn edible and reverse, the ghost
+multiplier returns to 1); the ghosts move (a global reversal with probability 0.0015,
+else each ghost outside the lair steps on, edible ones at half speed, choosing only
+at junctions); collisions in ghost order at distance <= 2: an edible ghost is eaten
+(200, 400, 800, 1600), a non-edible one costs a life and sends everyone back to the
+start (pills and the level clock carry on); timers count down; an extra life at
+10,000 points. Engine details: :mod:`pb_envs.pacman.engine`.
+
+``decision="tick"`` (default, as the simulator): one step is one tick.
+``decision="junction"``: one step runs the requested move and then follows the
+corridor until she reaches a junction, stands still or loses a life (or the episode
+ends), summing the rewards, since corridors leave no real choice; ``info["ticks"]``
+tells how many ticks the step took.
+
+``ghosts``: ``"random"`` (default, the simulator's random ghosts: a uniform draw from
+the five moves at each junction, illegal draws falling through to "straight on"),
+``"uniform"`` (uniform over the legal non-reversing moves), or a callable, the hook
+for your own controller (:mod:`pb_envs.pacman.ghosts`).
+
+All randomness comes from the generator seeded by ``reset(seed=...)``: an episode
+replays exactly from (seed, actions).
+
+## Reward
+The change of score: 10 per pill, 50 per power pill, 200 x multiplier per ghost eaten.
+At most 14,400 on the level.
+
+## Episode end
+Terminated when all 224 pills are eaten or the last life is lost. Truncated by the
+env itself when the level clock reaches 4,000 ticks (deaths do not reset it). The
+registration's ``max_episode_steps=4000`` (``TimeLimit``) counts steps: with
+``decision="tick"`` it ends the episode on the same step as the level clock, with
+``decision="junction"`` (at least one tick per step) it never binds first.
+A step after the episode ended (terminated, or truncated by the level clock) is
+refused until ``reset``, in one line that changes nothing (:mod:`pb_envs.stepping`).
+
+Clearing the level is the goal, a game over is not: ``info["goal_reached"]`` tells
+them apart. The episodes are scored by the game score
+(``metadata["episode_scoring"]`` is :data:`pb_core.scoring.GAME_SCORE`: the metric
+is the score, the goal is read from ``info["goal_reached"]``).
+
+## Info
+``score``, ``lives``, ``level_tick``, ``pills_left``, ``ticks`` (ticks of this step)
+and ``action_mask`` (int8, 5: the directions with a neighbour, NEUTRAL always 1).
+Every step adds ``goal_reached``, a bool: the level was cleared on this step (every
+pill eaten, even if her last life went on the same tick); True only on a
+terminating step; and ``life_lost``, a bool: she lost a life on this step (which
+ends a junction-mode step; ``lives`` alone cannot tell when the extra life came on
+the same tick).
+
+## Version history
+- v0: first version, the simulator's rules of the spec (with step 4 as corrected:
+  the lair timers count down on the tick of a lost life too); ``info["life_lost"]``;
+  ``metadata["action_features"]``.
+"""
 
 from __future__ import annotations
 
@@ -29,97 +113,10 @@ from pb_envs.pacman.state import LEVEL_TICKS, GameState
 from pb_envs.rendering import check_render_mode
 from pb_envs.stepping import check_episode_running
 
-"""The vector env's autoreset modes (SAME_STEP would need the final observation in info)."""
-
 
 class PacManEnv(RendersGameZero, gym.Env[np.ndarray, np.int64]):
-    """Ms. Pac-Man vs random ghosts, first level (``PacMan-PB-v0``).
-
-    ## Description
-    A headless, seedable reimplementation of the first level (maze A) of the Ms. Pac-Man
-    vs Ghosts simulator (Essex, v6.2) with its random ghosts, the setting of the paper's
-    section 4.4 (spec: ``shared/specs/pacman.md``). Ms. Pac-Man moves on a graph of 1,292
-    nodes; four ghosts leave their lair after 40, 60, 80 and 100 ticks; a power pill
-    makes them edible for 200 ticks. The raw game is ``env.unwrapped.game``, a
-    :class:`~pb_envs.pacman.state.GameState` of one game (positions, pills, timers).
-
-    ## Action space
-    ``Discrete(5)`` in the simulator's order: 0 UP, 1 RIGHT, 2 DOWN, 3 LEFT, 4 NEUTRAL
-    (keep going). A move into a wall is replaced by her last direction if that is
-    possible, else she stands still (and, as in the simulator, forgets her direction:
-    NEUTRAL then keeps her still); reversing is always allowed.
-
-    ## Observation space
-    ``obs_type="features"`` (default): ``Box(0, 1, (25,), float32)``, per direction
-    UP/RIGHT/DOWN/LEFT whether it is legal and the scaled shortest-path distance through
-    that first move to the nearest pill, power pill, non-edible ghost and edible ghost,
-    then the remaining edible time and her heading (layout:
-    :mod:`pb_envs.pacman.observations`). ``metadata["action_features"]`` names each
-    action's columns (a direction's block and heading bit; none for NEUTRAL), for
-    learners that read a state per action. ``obs_type="grid"``: ``Box(0, 1, (9, 31, 28),
-    uint8)`` tile planes: walls, pills, power pills, Ms. Pac-Man, each ghost, edible
-    ghosts.
-
-    ## Starting state
-    Always the same: Ms. Pac-Man 2 units right of tile (13, 23), facing LEFT, 3 lives,
-    all 224 pills, the ghosts in the lair. The randomness is in the ghosts.
-
-    ## Transition
-    One tick, in the spec's order: she moves one node; eats the pill there (+10) or the
-    power pill (+50: the ghosts outside the lair turn edible and reverse, the ghost
-    multiplier returns to 1); the ghosts move (a global reversal with probability 0.0015,
-    else each ghost outside the lair steps on, edible ones at half speed, choosing only
-    at junctions); collisions in ghost order at distance <= 2: an edible ghost is eaten
-    (200, 400, 800, 1600), a non-edible one costs a life and sends everyone back to the
-    start (pills and the level clock carry on); timers count down; an extra life at
-    10,000 points. Engine details: :mod:`pb_envs.pacman.engine`.
-
-    ``decision="tick"`` (default, as the simulator): one step is one tick.
-    ``decision="junction"``: one step runs the requested move and then follows the
-    corridor until she reaches a junction, stands still or loses a life (or the episode
-    ends), summing the rewards, since corridors leave no real choice; ``info["ticks"]``
-    tells how many ticks the step took.
-
-    ``ghosts``: ``"random"`` (default, the simulator's random ghosts: a uniform draw from
-    the five moves at each junction, illegal draws falling through to "straight on"),
-    ``"uniform"`` (uniform over the legal non-reversing moves), or a callable, the hook
-    for your own controller (:mod:`pb_envs.pacman.ghosts`).
-
-    All randomness comes from the generator seeded by ``reset(seed=...)``: an episode
-    replays exactly from (seed, actions).
-
-    ## Reward
-    The change of score: 10 per pill, 50 per power pill, 200 x multiplier per ghost eaten.
-    At most 14,400 on the level.
-
-    ## Episode end
-    Terminated when all 224 pills are eaten or the last life is lost. Truncated by the
-    env itself when the level clock reaches 4,000 ticks (deaths do not reset it). The
-    registration's ``max_episode_steps=4000`` (``TimeLimit``) counts steps: with
-    ``decision="tick"`` it ends the episode on the same step as the level clock, with
-    ``decision="junction"`` (at least one tick per step) it never binds first.
-    A step after the episode ended (terminated, or truncated by the level clock) is
-    refused until ``reset``, in one line that changes nothing (:mod:`pb_envs.stepping`).
-
-    Clearing the level is the goal, a game over is not: ``info["goal_reached"]`` tells
-    them apart. The episodes are scored by the game score
-    (``metadata["episode_scoring"]`` is :data:`pb_core.scoring.GAME_SCORE`: the metric
-    is the score, the goal is read from ``info["goal_reached"]``).
-
-    ## Info
-    ``score``, ``lives``, ``level_tick``, ``pills_left``, ``ticks`` (ticks of this step)
-    and ``action_mask`` (int8, 5: the directions with a neighbour, NEUTRAL always 1).
-    Every step adds ``goal_reached``, a bool: the level was cleared on this step (every
-    pill eaten, even if her last life went on the same tick); True only on a
-    terminating step; and ``life_lost``, a bool: she lost a life on this step (which
-    ends a junction-mode step; ``lives`` alone cannot tell when the extra life came on
-    the same tick).
-
-    ## Version history
-    - v0: first version, the simulator's rules of the spec (with step 4 as corrected:
-      the lair timers count down on the tick of a lost life too); ``info["life_lost"]``;
-      ``metadata["action_features"]``.
-    """
+    """Ms. Pac-Man (``PacMan-PB-v0``), an adapter over the game of
+    :mod:`~pb_envs.pacman.play`; the manual is the module docstring."""
 
     metadata: ClassVar[dict[str, Any]] = {
         "render_modes": ["human", "rgb_array"],
@@ -190,7 +187,7 @@ class PacManEnv(RendersGameZero, gym.Env[np.ndarray, np.int64]):
 
 
 class PacManVectorEnv(VectorEnv):
-    """``num_envs`` games stepped together in numpy; see :class:`PacManEnv`.
+    """``num_envs`` games stepped together in numpy (the manual is the module docstring).
 
     One engine runs the whole batch and draws from one generator; with the same seed,
     ``num_envs=1`` reproduces the single env exactly. ``max_episode_steps`` (passed by
