@@ -227,7 +227,11 @@ def acrobot_transition(
 class AcrobotEnv(ClassicEnv):
     """Acrobot (``Acrobot-PB-v0``); the manual is the module docstring."""
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 15}
+    metadata: ClassVar[dict[str, Any]] = {
+        "render_modes": ["human", "rgb_array"],
+        "render_fps": 15,
+        "episode_scoring": AcrobotDynamics.episode_scoring,
+    }
 
     def __init__(
         self, render_mode: str | None = None, fixed_start: bool = False, dynamics: str = "authors"
@@ -240,7 +244,11 @@ class AcrobotEnv(ClassicEnv):
 class AcrobotVectorEnv(ClassicVectorEnv):
     """``num_envs`` Acrobots stepped together; the manual is the module docstring."""
 
-    metadata: ClassVar[dict[str, Any]] = {**ClassicVectorEnv.metadata, "render_fps": 15}
+    metadata: ClassVar[dict[str, Any]] = {
+        **ClassicVectorEnv.metadata,
+        "render_fps": 15,
+        "episode_scoring": AcrobotDynamics.episode_scoring,
+    }
 
     def __init__(
         self,

@@ -38,7 +38,8 @@ space's dtype, so a float action reaches a continuous domain untruncated.
 Scoring. Both envs' instance metadata carry the dynamics'
 :attr:`BatchedDynamics.episode_scoring` as ``metadata["episode_scoring"]``
 (:mod:`pb_core.scoring`): steps to goal for the three classic domains, hovering steps
-for the helicopter.
+for the helicopter. Each domain's env classes declare it in their class metadata too,
+so that :func:`pb_envs.episode_scoring` reads it without building an env.
 
 Info. A dynamics may report per-row facts of the states it reached
 (:meth:`BatchedDynamics.infos`: the helicopter's hovering steps and crash cause); the

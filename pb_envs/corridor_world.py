@@ -148,7 +148,11 @@ def corridor_transition(
 class CorridorWorldEnv(ClassicEnv):
     """Corridor World (``CorridorWorld-PB-v0``); the manual is the module docstring."""
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 15}
+    metadata: ClassVar[dict[str, Any]] = {
+        "render_modes": ["human", "rgb_array"],
+        "render_fps": 15,
+        "episode_scoring": CorridorWorldDynamics.episode_scoring,
+    }
 
     def __init__(self, render_mode: str | None = None, fixed_start: bool = False):
         super().__init__(CorridorWorldDynamics(), render_mode=render_mode, fixed_start=fixed_start)
@@ -157,7 +161,11 @@ class CorridorWorldEnv(ClassicEnv):
 class CorridorWorldVectorEnv(ClassicVectorEnv):
     """``num_envs`` corridors stepped together; the manual is the module docstring."""
 
-    metadata: ClassVar[dict[str, Any]] = {**ClassicVectorEnv.metadata, "render_fps": 15}
+    metadata: ClassVar[dict[str, Any]] = {
+        **ClassicVectorEnv.metadata,
+        "render_fps": 15,
+        "episode_scoring": CorridorWorldDynamics.episode_scoring,
+    }
 
     def __init__(
         self,

@@ -471,7 +471,11 @@ def helicopter_observations(states: np.ndarray) -> np.ndarray:
 class HelicopterHoverEnv(ClassicEnv):
     """Helicopter hovering (``HelicopterHover-PB-v0``); the manual is the module docstring."""
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
+    metadata: ClassVar[dict[str, Any]] = {
+        "render_modes": ["human", "rgb_array"],
+        "render_fps": 10,
+        "episode_scoring": HelicopterDynamics.episode_scoring,
+    }
 
     def __init__(
         self,
@@ -488,7 +492,11 @@ class HelicopterHoverEnv(ClassicEnv):
 class HelicopterHoverVectorEnv(ClassicVectorEnv):
     """``num_envs`` helicopters stepped together; the manual is the module docstring."""
 
-    metadata: ClassVar[dict[str, Any]] = {**ClassicVectorEnv.metadata, "render_fps": 10}
+    metadata: ClassVar[dict[str, Any]] = {
+        **ClassicVectorEnv.metadata,
+        "render_fps": 10,
+        "episode_scoring": HelicopterDynamics.episode_scoring,
+    }
 
     def __init__(
         self,

@@ -176,7 +176,11 @@ def mountain_car_transition(
 class MountainCarEnv(ClassicEnv):
     """Mountain Car (``MountainCar-PB-v0``); the manual is the module docstring."""
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 30}
+    metadata: ClassVar[dict[str, Any]] = {
+        "render_modes": ["human", "rgb_array"],
+        "render_fps": 30,
+        "episode_scoring": MountainCarDynamics.episode_scoring,
+    }
 
     def __init__(self, render_mode: str | None = None, fixed_start: bool = False):
         super().__init__(MountainCarDynamics(), render_mode=render_mode, fixed_start=fixed_start)
@@ -185,7 +189,11 @@ class MountainCarEnv(ClassicEnv):
 class MountainCarVectorEnv(ClassicVectorEnv):
     """``num_envs`` Mountain Cars stepped together; the manual is the module docstring."""
 
-    metadata: ClassVar[dict[str, Any]] = {**ClassicVectorEnv.metadata, "render_fps": 30}
+    metadata: ClassVar[dict[str, Any]] = {
+        **ClassicVectorEnv.metadata,
+        "render_fps": 30,
+        "episode_scoring": MountainCarDynamics.episode_scoring,
+    }
 
     def __init__(
         self,
