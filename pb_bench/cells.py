@@ -98,7 +98,7 @@ def _run_learner(cell: Cell) -> tuple[dict[str, Any], str | None]:
                 learner_policy(trained),
             )})
 
-    metric, higher = metric_of(env_id, env_kwargs)
+    metric, higher = metric_of(env_id)
     env = training_env(env_id, env_kwargs, config["protocol"], learner.num_envs)
     try:
         history = learner.learn(env, iterations, config["seed"], callback=callback)
@@ -121,7 +121,7 @@ def _run_learner(cell: Cell) -> tuple[dict[str, Any], str | None]:
 def _run_controller(cell: Cell) -> dict[str, Any]:
     config = cell.config
     env_id, env_kwargs, evaluation = config["env_id"], config["env_kwargs"], config["evaluation"]
-    metric, higher = metric_of(env_id, env_kwargs)
+    metric, higher = metric_of(env_id)
     greedy = evaluate(
         env_id, env_kwargs, evaluation["episodes"], evaluation["seed"],
         controller_policy(config["controller"], env_id), modes=("greedy",),
@@ -136,7 +136,7 @@ def _run_controller(cell: Cell) -> dict[str, Any]:
 def _run_optimum(cell: Cell) -> dict[str, Any]:
     reference = optimal_steps(cell.config["env_id"])
     values = [float(v) for v in reference["per_start"]]
-    metric, higher = metric_of(cell.config["env_id"], cell.config["env_kwargs"])
+    metric, higher = metric_of(cell.config["env_id"])
     return {
         "metric": metric, "higher_is_better": higher, "history": [],
         "evaluations": [{"iteration": 0, "greedy": {"mean": float(sum(values) / len(values)),

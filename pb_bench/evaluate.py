@@ -149,7 +149,7 @@ def evaluate_agent(
     label, policy = agent_policy(spec)
     kwargs = env_kwargs(env_id, experiments_dir)
     results = evaluate(env_id, kwargs, episodes, settings["seed"], policy)
-    metric, higher_is_better = metric_of(env_id, kwargs)
+    metric, higher_is_better = metric_of(env_id)
     return {
         "label": label, "env_id": env_id, "metric": metric,
         "higher_is_better": higher_is_better, "episodes": episodes,

@@ -49,8 +49,8 @@ from agents.episodes import Decide, run_episodes
 from pb_bench.controllers import make_controller
 from pb_bench.envs import evaluation_env
 from pb_core.checks import check_positive_int, check_seed
-from pb_core.scoring import scoring_of
 from pb_core.trajectory import Trajectory
+from pb_envs import episode_scoring
 
 MODES = ("greedy", "stochastic")
 
@@ -116,11 +116,11 @@ policy's ``decide`` for :func:`agents.episodes.run_episodes`. A ``decide`` that 
 ties with :meth:`EpisodeTies.uniforms` records them with :meth:`EpisodeTies.record`."""
 
 
-def metric_of(env_id: str, env_kwargs: dict[str, Any]) -> tuple[str, bool]:
-    """(the metric's name in the result files, whether higher is better) of the env."""
-    env = evaluation_env(env_id, env_kwargs, 1)
-    scoring = scoring_of(env)
-    env.close()
+def metric_of(env_id: str) -> tuple[str, bool]:
+    """(the metric's name in the result files, whether higher is better) of the env id,
+    read from its registration without building an env (:func:`pb_envs.episode_scoring`;
+    an env's keywords do not change how it is scored)."""
+    scoring = episode_scoring(env_id)
     return METRIC_NAMES[scoring.metric], scoring.higher_is_better
 
 
