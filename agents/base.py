@@ -17,7 +17,7 @@
 - ``save(path)`` / ``load(path)`` round-trip exactly: the loaded learner gives the same
   probabilities on any input. Files are JSON, written atomically (:mod:`pb_core.files`).
 
-Random streams. The run's seed splits (``numpy.random.SeedSequence``, ``protocol.md``)
+Random streams. The run's seed splits (:func:`pb_core.seeds.split_seed`, ``protocol.md``)
 into the env's stream, the training action stream, the learner's own streams, and an
 evaluation stream that ``act`` draws from when no generator is given. Acting never
 touches a training stream, so a callback that evaluates the learner leaves its
@@ -41,6 +41,7 @@ from agents.episodes import make_vector_env, run_episodes
 from agents.policies import DiscreteFamily, PolicyFamily
 from pb_core.checks import check_positive_int, check_seed
 from pb_core.files import write_json_atomically
+from pb_core.seeds import seed_int, split_seed
 from pb_core.trajectory import Trajectory
 
 FORMAT_VERSION = 2
@@ -187,13 +188,11 @@ class Learner(ABC):
         env = make_vector_env(env, self.num_envs)
         self._check_env(env)
         self.observation_shape = tuple(env.single_observation_space.shape)
-        env_seed, action_seed, *own_seeds, act_seed = np.random.SeedSequence(seed).spawn(
-            3 + self.random_streams
-        )
+        env_seed, action_seed, *own_seeds, act_seed = split_seed(seed, 3 + self.random_streams)
         action_rng = np.random.default_rng(action_seed)
         self._evaluation_rng = np.random.default_rng(act_seed)
         self._start(env, [np.random.default_rng(s) for s in own_seeds])
-        reset_seed: int | None = int(env_seed.generate_state(1)[0])
+        reset_seed: int | None = seed_int(env_seed)
         history: list[IterationRecord] = []
         env_steps = 0
         started = time.perf_counter()

@@ -49,6 +49,7 @@ from agents.episodes import Decide, run_episodes
 from pb_bench.controllers import make_controller
 from pb_bench.envs import evaluation_env
 from pb_core.checks import check_positive_int, check_seed
+from pb_core.seeds import seed_int, split_seed
 from pb_core.trajectory import Trajectory
 from pb_envs import episode_scoring
 
@@ -126,8 +127,7 @@ def metric_of(env_id: str) -> tuple[str, bool]:
 
 def action_seed(seed: int) -> int:
     """The seed of the actions' generator of an evaluation reset with ``seed``."""
-    child = np.random.SeedSequence(check_seed(seed)).spawn(1)[0]
-    return int(child.generate_state(1)[0])
+    return seed_int(split_seed(seed, 1)[0])
 
 
 def summary(trajectories: Sequence[Trajectory]) -> dict[str, Any]:

@@ -1,23 +1,22 @@
 """Rollouts of a reference controller: n episodes on a native vector env.
 
-The run's seed splits (``numpy.random.SeedSequence``, as in the learners) into the env's
+The run's seed splits (:func:`pb_core.seeds.split_seed`, as in the learners) into the env's
 stream and the controller's, so the two never draw the same numbers.
 """
 
 from __future__ import annotations
 
-import numpy as np
-
 from agents.episodes import make_vector_env, run_episodes
 from pb_bench.controllers import make_controller
-from pb_core.checks import check_positive_int, check_seed
+from pb_core.checks import check_positive_int
+from pb_core.seeds import seed_int, split_seed
 from pb_core.trajectory import Trajectory
 
 
 def rollout_seeds(seed: int) -> tuple[int, int]:
     """(env reset seed, controller seed) of a rollout with ``seed``."""
-    env_seed, controller_seed = np.random.SeedSequence(check_seed(seed)).spawn(2)
-    return int(env_seed.generate_state(1)[0]), int(controller_seed.generate_state(1)[0])
+    env_seed, controller_seed = split_seed(seed, 2)
+    return seed_int(env_seed), seed_int(controller_seed)
 
 
 def rollout(

@@ -118,3 +118,14 @@ def test_scoring_declarations_are_checked():
     assert scoring_of(Env({})) == RETURN
     with pytest.raises(ValueError, match=r"expected a pb_core\.scoring\.EpisodeScoring"):
         scoring_of(Env({"episode_scoring": "steps"}))
+
+
+def test_a_seed_splits_into_numbered_streams():
+    from pb_core.seeds import seed_int, split_seed
+
+    streams = split_seed(7, 3)
+    assert [s.spawn_key for s in streams] == [(0,), (1,), (2,)]
+    assert [seed_int(s) for s in split_seed(7, 2)] == [seed_int(s) for s in streams[:2]]
+    assert seed_int(streams[0]) == int(np.random.SeedSequence(7).spawn(1)[0].generate_state(1)[0])
+    with pytest.raises(ValueError, match="invalid seed '7'"):
+        split_seed("7", 2)
