@@ -337,13 +337,15 @@ class Recorder:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The recorder's options (``python -m demos.record`` and ``pb-bench record``)."""
-    parser.add_argument("env_id", help=f"one of {', '.join(CONTROLS)}")
-    parser.add_argument("--out", required=True, type=Path, help="the demo file to write (.npz)")
-    parser.add_argument("--episodes", type=int, default=1, help="episodes to record (1)")
-    parser.add_argument("--seed", type=int, default=None,
+    parser.add_argument("env_id", metavar="ENV_ID", help=f"one of {', '.join(CONTROLS)}")
+    parser.add_argument("--out", required=True, type=Path, metavar="FILE",
+                        help="the demo file to write (.npz)")
+    parser.add_argument("--episodes", type=int, default=1, metavar="N",
+                        help="episodes to record (default: %(default)s)")
+    parser.add_argument("--seed", type=int, default=None, metavar="S",
                         help="reset seed of the first episode, S + k for episode k "
                              "(default: a fresh seed, printed)")
-    parser.add_argument("--fps", type=int, default=None,
+    parser.add_argument("--fps", type=int, default=None, metavar="F",
                         help=f"steps per second at the start (Ms. Pac-Man "
                              f"{CONTROLS[pb_envs.PACMAN_ID].default_fps}, the others their "
                              "render_fps); +/- change it")

@@ -168,9 +168,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="smoke: tiny budgets, minutes; paper: the paper's budgets")
     parser.add_argument("--only", nargs="+", choices=FIGURES, metavar="FIGURE",
                         help=f"run these figures only ({', '.join(FIGURES)})")
-    parser.add_argument("--workers", type=int, default=default_workers(),
-                        help="worker processes (default: the CPUs available)")
-    parser.add_argument("--executor", choices=EXECUTORS, default="local")
+    parser.add_argument("--workers", type=int, default=default_workers(), metavar="N",
+                        help="worker processes (default: the CPUs available, %(default)s here)")
+    parser.add_argument("--executor", choices=EXECUTORS, default="local",
+                        help="local: worker processes on this machine; dask: a Dask cluster "
+                        "(default: %(default)s)")
     parser.add_argument("--scheduler", metavar="tcp://host:port",
                         help="a Dask scheduler to run on (with --executor dask)")
     parser.add_argument("--results", type=Path, metavar="DIR",

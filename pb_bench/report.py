@@ -21,6 +21,7 @@ absolute paths, sorted files, seeded intervals, deterministic PNGs).
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -78,12 +79,17 @@ def write_report(
     profile: str | None = None,
     experiments_dir: str | os.PathLike | None = None,
     readme: str | os.PathLike | None = None,
+    progress: Callable[[str], None] | None = None,
 ) -> Report:
     """Write ``LEADERBOARD.md`` and the figures for the result files in ``results_dir``:
     every one, or with ``profile`` only those of the profile's current cells
     (:func:`pb_bench.experiments.expand`), so that a result of a changed configuration or
     of another profile is never mixed in; the report then says how many cells are done.
-    With ``readme``, its leaderboard block is rewritten too (:func:`update_readme`)."""
+    With ``readme``, its leaderboard block is rewritten too (:func:`update_readme`).
+    ``progress`` is called with one line as each stage starts (``pb-bench report`` prints
+    them)."""
+    say = progress or (lambda line: None)
+    say(f"reading the result files in {results_dir}")
     coverage = None
     if profile is None:
         results = load_results(results_dir)
@@ -98,10 +104,13 @@ def write_report(
             "current cell (a changed configuration's) and are not read.\n"
         )
     out = Path(out_dir)
+    say(f"aggregating the {len(results.cells)} result files' rows over their seeds")
     rows = row_table(results, resamples, seed)
+    say("judging the paper's claims")
     verdicts = evaluate_claims(rows, results, resamples, seed)
     styles = Styles(rows)
     figures_dir = out / FIGURES_DIR
+    drawn = [figure for figure in FIGURES if (rows["figure"] == figure).any()]
     written = []
     for figure in FIGURES:
         path = figures_dir / f"{figure}.png"
@@ -109,20 +118,24 @@ def write_report(
         if figure_rows.empty:
             path.unlink(missing_ok=True)
             continue
+        say(f"drawing {path} ({drawn.index(figure) + 1} of {len(drawn)} figures)")
         learning_figure(figure, figure_rows, results, styles, path, resamples, seed)
         written.append(path)
     choices = policy_choices(rows, results)
     policies = figures_dir / POLICIES_NAME
     if choices:
+        say(f"drawing {policies}")
         policies_figure(choices, results, policies)
         written.append(policies)
     else:
         policies.unlink(missing_ok=True)
     pacman = figures_dir / PACMAN_NAME
+    say(f"drawing {pacman} if Figure 7 kept a policy")
     pacman_caption = pacman_gif(results, pacman)
     if pacman_caption is not None:
         written.append(pacman)
     markdown = out / LEADERBOARD_NAME
+    say(f"writing {markdown}")
     relative = Path(os.path.relpath(Path(results_dir).resolve(), out.resolve())).as_posix()
     text = leaderboard_markdown(
         results, rows, verdicts, relative, bool(choices), resamples, seed, coverage,

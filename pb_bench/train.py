@@ -20,6 +20,7 @@ from tqdm import tqdm
 
 import agents
 import pb_envs
+from agents import configs
 from agents.base import IterationRecord
 from pb_bench.envs import PROTOCOLS, training_env
 from pb_bench.experiments import env_kwargs
@@ -65,14 +66,29 @@ def train(
     return history
 
 
+def _config_choices() -> str:
+    """Each learner's named configurations, for ``--config``'s help."""
+    return "; ".join(
+        f"{learner}: {', '.join(configs.available(learner)) or 'none'}"
+        for learner in sorted(agents.LEARNERS)
+    )
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("env_id", choices=pb_envs.ENV_IDS, metavar="ENV_ID",
                         help=f"one of {', '.join(pb_envs.ENV_IDS)}")
-    parser.add_argument("--learner", required=True, choices=sorted(agents.LEARNERS))
-    parser.add_argument("--config", help="one of the learner's named configurations")
-    parser.add_argument("--iterations", type=int, default=100)
-    parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--protocol", choices=PROTOCOLS, default="paper")
+    parser.add_argument("--learner", required=True, choices=sorted(agents.LEARNERS),
+                        help="the learner to train (agents.LEARNERS)")
+    parser.add_argument("--config", metavar="NAME",
+                        help=f"one of the learner's named configurations ({_config_choices()}; "
+                        "default: none, the constructor's defaults)")
+    parser.add_argument("--iterations", type=int, default=100, metavar="N",
+                        help="training iterations (default: %(default)s)")
+    parser.add_argument("--seed", type=int, default=0, metavar="S",
+                        help="the run's seed (default: %(default)s)")
+    parser.add_argument("--protocol", choices=PROTOCOLS, default="paper",
+                        help="paper: a fresh start every episode; authors: one start drawn per "
+                        "run (default: %(default)s)")
     parser.add_argument("--trajectories", type=int, metavar="M",
                         help="trajectories per iteration (default: the learner's)")
     parser.add_argument("--out", required=True, type=Path, metavar="FILE",
