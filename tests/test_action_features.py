@@ -81,6 +81,7 @@ def test_pacman_names_its_action_features_only_for_the_features_observation():
     assert ACTION_FEATURES[0] == [0, 1, 2, 3, 4, 21]
 
 
+@pytest.mark.slow
 def test_a_learner_reads_the_env_blocks_and_saves_them(tmp_path):
     env = gym.make_vec(pb_envs.PACMAN_ID, num_envs=4, decision="junction",
                        autoreset_mode=AutoresetMode.DISABLED)

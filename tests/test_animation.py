@@ -36,6 +36,7 @@ def _play(decision, seed):
             return info["score"], ticks, steps, info["goal_reached"]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("decision", ["junction", "tick"])
 def test_the_tick_by_tick_game_is_the_decision_game(decision):
     game = animation.play_ticks(_hashed_policy, 1_000_000, decision=decision, every=50)
@@ -48,6 +49,7 @@ def test_the_tick_by_tick_game_is_the_decision_game(decision):
     assert game.frames[0].shape == (568, 448, 3)
 
 
+@pytest.mark.slow
 def test_the_gif_holds_every_frame_and_is_reproducible():
     game = animation.play_ticks(_hashed_policy, 7, every=40)
     data = animation.gif_bytes(game.frames)
@@ -68,6 +70,7 @@ def test_bad_decision_is_a_clear_error():
         animation.play_ticks(_hashed_policy, 0, decision="corner")
 
 
+@pytest.mark.integration
 def test_the_report_draws_the_best_kept_pacman_policy(tmp_path):
     results, out = tmp_path / "results", tmp_path / "out"
     learner = agents.make("policyboost", n_trajectories=4)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import gymnasium as gym
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -41,6 +42,7 @@ def test_single_env_observations_stay_in_space(env_id, seed, actions, action_see
             observation, _ = env.reset()
 
 
+@pytest.mark.slow
 @settings(max_examples=10, deadline=None)
 @given(env_id=env_ids, seed=seeds, action_seed=seeds, num_envs=st.integers(1, 64))
 def test_vector_env_observations_stay_in_space_over_long_runs(env_id, seed, action_seed, num_envs):

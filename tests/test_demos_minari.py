@@ -21,6 +21,7 @@ def datasets(tmp_path, monkeypatch):
     return folder
 
 
+@pytest.mark.slow
 def test_export_of_pacman_demos_round_trips(tmp_path, datasets):
     path = tmp_path / "two.npz"
     episodes = read(demos.SHIPPED_DEMOS)[8:10]
@@ -44,6 +45,7 @@ def test_export_of_pacman_demos_round_trips(tmp_path, datasets):
     assert loaded.spec.env_spec.kwargs == episodes[0].env_kwargs
 
 
+@pytest.mark.slow
 def test_export_in_grid_mode_and_one_env_per_dataset(tmp_path, datasets):
     path = tmp_path / "corridor.npz"
     save(path, [corridor_episode(1), corridor_episode(2)])

@@ -149,6 +149,7 @@ def test_closing_the_window_stops_and_without_a_finished_episode_writes_nothing(
     assert "no finished episode: nothing written" in lines[-1]
 
 
+@pytest.mark.slow
 def test_a_whole_game_of_pacman_loads_validates_and_replays(tmp_path, lines):
     """A Ms. Pac-Man game held LEFT, then UP (W) from tick 100, until the game is over, at
     the fastest speed; the file is a valid recording in every configuration."""
@@ -245,6 +246,7 @@ def test_pb_bench_record_runs_the_recorder(tmp_path, capsys):
     assert "the file exists" in capsys.readouterr().err
 
 
+@pytest.mark.integration
 def test_python_m_demos_record_help_and_errors():
     result = subprocess.run(
         [sys.executable, "-m", "demos.record", "--help"], capture_output=True, text=True,

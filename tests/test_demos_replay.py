@@ -53,6 +53,7 @@ def test_the_shipped_demos_are_ten_honestly_labelled_first_level_games(shipped):
     assert demos.SHIPPED_DEMOS.stat().st_size < 50_000
 
 
+@pytest.mark.slow
 def test_the_shipped_demos_regenerate_exactly(shipped):
     fresh = scripted_episodes()
     for a, b in zip(shipped, fresh, strict=True):
@@ -80,6 +81,7 @@ def check_trajectories(trajectories, shipped, shape, dtype):
         assert trajectory.trajectory_reward == episode.score / 4000
 
 
+@pytest.mark.slow
 def test_shipped_demos_in_tick_features(features_ticks, shipped):
     check_trajectories(features_ticks, shipped, (25,), np.float32)
     for trajectory, episode in zip(features_ticks, shipped, strict=True):
@@ -91,6 +93,7 @@ def test_shipped_demos_in_tick_features(features_ticks, shipped):
     np.testing.assert_array_equal(features_ticks[0].states[0], env.reset(seed=0)[0])
 
 
+@pytest.mark.slow
 def test_shipped_demos_in_junction_features(features_junctions, features_ticks, shipped):
     check_trajectories(features_junctions, shipped, (25,), np.float32)
     for junctions, ticks, episode in zip(features_junctions, features_ticks, shipped,
@@ -122,6 +125,7 @@ def decision_points(episode):
     return np.array(points)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("decision", ["tick", "junction"])
 def test_shipped_demos_in_grid(decision, features_ticks, features_junctions, shipped):
     grids = demos.load(demos.SHIPPED_DEMOS, obs_type="grid", decision=decision)
@@ -211,6 +215,7 @@ def test_bad_load_arguments_are_clear_errors():
         demos.load(demos.SHIPPED_DEMOS, episodes=[10])
 
 
+@pytest.mark.slow
 def test_loaded_demos_are_policyboost_demonstrations(tmp_path, features_junctions):
     """``demos`` never imports ``agents``; what it returns is what PolicyBoost takes."""
     from agents.policyboost import PolicyBoost

@@ -255,6 +255,7 @@ def test_a_crash_sticks_and_the_quaternion_stays_unit_over_a_long_run():
 # -- the hover controller and the horizon ----------------------------------------------------
 
 
+@pytest.mark.slow
 def test_the_hover_controller_hovers_every_episode_to_the_horizon():
     returns = []
     for seed in (0, 1):

@@ -61,6 +61,7 @@ def test_expected_reward_in_log_space():
         normalised_expected_reward([_steps(0.0, 3)])
 
 
+@pytest.mark.slow
 def test_expected_reward_leaves_training_unchanged():
     cell = expand("smoke", ["fig5"])[0]
     assert cell.expected_reward

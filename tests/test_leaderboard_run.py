@@ -56,6 +56,7 @@ def smoke(tmp_path_factory):
     return results, summary
 
 
+@pytest.mark.integration
 def test_the_smoke_profile_runs_every_figure_into_valid_files(smoke):
     results, summary = smoke
     cells = expand("smoke")
@@ -90,6 +91,7 @@ def test_the_smoke_profile_runs_every_figure_into_valid_files(smoke):
 
 
 
+@pytest.mark.integration
 def test_a_run_shared_by_figures_is_run_once_and_is_what_running_it_gives(smoke):
     results, _ = smoke
     reused = [c for c in expand("smoke")
@@ -119,6 +121,7 @@ def test_a_run_shared_by_figures_is_run_once_and_is_what_running_it_gives(smoke)
     assert numbers(fresh) == numbers(read_result(result_path(results, cell.config)))
 
 
+@pytest.mark.integration
 def test_a_saved_policy_is_the_cells_final_policy(smoke):
     results, _ = smoke
     cell = next(c for c in expand("smoke", ["fig4"]) if c.save_policy
@@ -133,6 +136,7 @@ def test_a_saved_policy_is_the_cells_final_policy(smoke):
     assert again == {"greedy": final["greedy"], "stochastic": final["stochastic"]}
 
 
+@pytest.mark.integration
 def test_a_rerun_skips_every_cell_and_changes_nothing(smoke):
     results, _ = smoke
     before = {p: p.read_bytes() for p in results.rglob("*.json")}
@@ -141,6 +145,7 @@ def test_a_rerun_skips_every_cell_and_changes_nothing(smoke):
     assert {p: p.read_bytes() for p in results.rglob("*.json")} == before
 
 
+@pytest.mark.integration
 def test_a_killed_run_resumes_into_a_clean_runs_files(smoke, tmp_path):
     results = tmp_path / "results"
     process = subprocess.Popen(
@@ -170,6 +175,7 @@ def test_a_killed_run_resumes_into_a_clean_runs_files(smoke, tmp_path):
         assert numbers(read_result(results / "fig5" / name)) == numbers(read_result(clean / name))
 
 
+@pytest.mark.integration
 def test_changing_one_parameter_recomputes_exactly_that_cell(smoke, tmp_path):
     results = tmp_path / "results"
     shutil.copytree(smoke[0] / "fig5", results / "fig5")
@@ -192,6 +198,7 @@ def test_changing_one_parameter_recomputes_exactly_that_cell(smoke, tmp_path):
     assert read_result(stale)["config"]["params"]["epsilon"] == 0.2  # the old NPPG cell
 
 
+@pytest.mark.integration
 def test_a_failing_cell_is_reported_and_the_others_complete(tmp_path, capsys):
     folder = copy_experiments(tmp_path)
     edit(folder / "fig6.toml", "[[controllers]]",
@@ -209,6 +216,7 @@ def test_a_failing_cell_is_reported_and_the_others_complete(tmp_path, capsys):
     assert len(result_files(results / "fig6")) == 7
 
 
+@pytest.mark.integration
 def test_the_same_cell_twice_gives_the_same_numbers(smoke):
     cell = next(c for c in expand("smoke", ["fig3"]) if c.config["env_id"] == "Acrobot-PB-v0"
                 and c.config["variant"] == {"pool_best": 10, "pool_uniform": 100})
@@ -225,11 +233,13 @@ def _worker(item: int) -> tuple[str, str | None, int]:
     return distributed.get_worker().address, os.environ.get("OMP_NUM_THREADS"), item * item
 
 
+@pytest.mark.integration
 def test_local_workers_are_single_threaded():
     assert list(run_tasks(_environment, ["OMP_NUM_THREADS"], "local", 1)) == [
         ("OMP_NUM_THREADS", "1")]
 
 
+@pytest.mark.integration
 def test_dask_local_cluster_has_two_single_threaded_loopback_workers():
     outcomes = sorted(run_tasks(_worker, list(range(8)), "dask", workers=2),
                       key=lambda outcome: outcome[0])
@@ -240,6 +250,7 @@ def test_dask_local_cluster_has_two_single_threaded_loopback_workers():
     assert {result[1] for _, result in outcomes} == {"1"}
 
 
+@pytest.mark.integration
 def test_dask_scheduler_runs_a_grid_like_the_local_workers(smoke, tmp_path):
     results = tmp_path / "results"
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
@@ -273,6 +284,7 @@ def _controller_mean(results: Path, controller: str) -> float:
     return read_result(result_path(results, cell.config))["evaluations"][0]["greedy"]["mean"]
 
 
+@pytest.mark.integration
 def test_evaluate_scores_callables_like_the_leaderboard(smoke, tmp_path, monkeypatch, capsys):
     (tmp_path / "my_policies.py").write_text(
         "import numpy as np\n\n"
@@ -295,6 +307,7 @@ def test_evaluate_scores_callables_like_the_leaderboard(smoke, tmp_path, monkeyp
         assert low <= mean <= high and episodes == 3
 
 
+@pytest.mark.integration
 def test_train_then_evaluate_reproduces_the_cell(smoke, tmp_path, capsys):
     out = tmp_path / "policyboost.json"
     assert main(["train", CORRIDOR, "--learner", "policyboost", "--config", "default",
@@ -340,6 +353,7 @@ def test_bad_command_arguments_are_one_clear_line(capsys, args, expected):
         assert part in err
 
 
+@pytest.mark.integration
 def test_unknown_figure_and_files_that_are_no_learner(smoke, capsys):
     with pytest.raises(SystemExit) as exit_:
         main(["leaderboard", "--profile", "smoke", "--only", "fig8"])

@@ -14,6 +14,7 @@ def grid():
     return optimal_policy.mountain_car_value_iteration()
 
 
+@pytest.mark.slow
 def test_the_grid_policy_flown_on_the_real_dynamics_is_near_the_stored_optimum(grid):
     starts = optimal_policy.reference_starts("MountainCar-PB-v0")
     steps = optimal_policy.mountain_car_policy_steps(starts, grid)
@@ -24,6 +25,7 @@ def test_the_grid_policy_flown_on_the_real_dynamics_is_near_the_stored_optimum(g
     assert optimum["mean"] <= steps.mean() <= 1.1 * optimum["mean"]
 
 
+@pytest.mark.slow
 def test_values_count_the_steps_to_the_goal(grid):
     goal = np.array([[GOAL_POSITION + 0.01, 0.0]])
     assert grid.values[grid.cell_of(goal)][0] == 0.0
@@ -36,6 +38,7 @@ def test_values_count_the_steps_to_the_goal(grid):
     assert grid.values.max() < 200
 
 
+@pytest.mark.slow
 def test_the_map_marks_ties_and_names_the_unique_optimum(grid):
     states = np.array([[-0.5, 0.0], [0.49, 0.06]])
     optimal = grid.optimal(states)

@@ -143,6 +143,7 @@ def test_junction_decisions_run_to_the_next_junction():
     assert total_reward == info["score"]
 
 
+@pytest.mark.slow
 def test_replay_from_seed_and_actions_is_exact():
     actions = np.random.default_rng(0).integers(0, 5, size=3000)
     first = rollout(PacManEnv(), 11, actions)

@@ -24,6 +24,7 @@ def shipped():
     return demos.load(demos.SHIPPED_DEMOS, decision="junction")
 
 
+@pytest.mark.slow
 def test_pool_best_starts_with_the_demos_and_keeps_the_best_trajectories(shipped):
     learner = agents.make("policyboost", n_trajectories=8, pool_best=12, demonstrations=shipped)
     sampled = []

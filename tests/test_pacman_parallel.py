@@ -22,6 +22,7 @@ def test_aec_api():
     api_test(pacman_parallel_v0.env(), num_cycles=100)
 
 
+@pytest.mark.slow
 def test_parallel_seed():
     parallel_seed_test(pacman_parallel_v0.parallel_env, num_cycles=300)
 

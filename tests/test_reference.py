@@ -49,6 +49,7 @@ def test_unknown_env_id_is_a_clear_error():
         optimal_steps("Pong-v5")
 
 
+@pytest.mark.slow
 def test_corridor_dynamic_programming_reproduces_the_stored_values():
     benchmark = load_benchmark()
     reference = optimal_steps("CorridorWorld-PB-v0")

@@ -52,6 +52,7 @@ def _verdict(markdown: str, claim: str, protocol: str = "paper") -> str:
     return match.group(1)
 
 
+@pytest.mark.integration
 def test_cli_writes_the_leaderboard_and_every_figure(reported, capsys):
     out = reported / "out1"
     assert (out / "LEADERBOARD.md").is_file()
@@ -63,6 +64,7 @@ def test_cli_writes_the_leaderboard_and_every_figure(reported, capsys):
     assert "from 192 result files in `../results/`" in markdown
 
 
+@pytest.mark.integration
 def test_table_numbers_are_the_hand_computed_ones(reported):
     markdown = (reported / "out1" / "LEADERBOARD.md").read_text()
     mountain_car = markdown.index("`MountainCar-PB-v0`", markdown.index("## Figure 4"))
@@ -95,6 +97,7 @@ def test_table_numbers_are_the_hand_computed_ones(reported):
     assert cells[9] == expected
 
 
+@pytest.mark.integration
 def test_grid_rows_in_grid_order(reported):
     markdown = (reported / "out1" / "LEADERBOARD.md").read_text()
     section = markdown[markdown.index("## Figure 1"):markdown.index("## Figure 2")]
@@ -104,6 +107,7 @@ def test_grid_rows_in_grid_order(reported):
     assert values == ["0.01", "0.05", "0.1", "0.5", "1", "5", "10"]
 
 
+@pytest.mark.integration
 def test_every_claim_holds_on_the_fixture(reported):
     markdown = (reported / "out1" / "LEADERBOARD.md").read_text()
     for claim in ("C1", "C2", "C3", "C4", "C5", "C6", "C7"):
@@ -117,6 +121,7 @@ def test_every_claim_holds_on_the_fixture(reported):
     assert "*near the optimum* = at most 1.2× its steps" in markdown
 
 
+@pytest.mark.integration
 def test_regenerating_gives_the_same_bytes(reported):
     first, second = reported / "out1", reported / "out2"
     names = ["LEADERBOARD.md", *(f"figures/{name}" for name in FIGURE_NAMES)]
@@ -205,6 +210,7 @@ def _train(env_id: str, path: Path) -> agents.Learner:
     return agents.load(path)
 
 
+@pytest.mark.slow
 def test_policies_png_from_saved_learners(tmp_path):
     results, out = tmp_path / "results", tmp_path / "out"
     saved = {env: _train(env, tmp_path / f"{env}.json") for env in (fx.CORRIDOR, fx.MOUNTAIN_CAR)}
@@ -356,6 +362,7 @@ def test_cli_errors(tmp_path, capsys):
     assert "not a directory" in capsys.readouterr().err
 
 
+@pytest.mark.integration
 def test_the_readme_block_gets_figure_4_and_its_table(reported, tmp_path):
     from pb_bench.report import README_END, README_START
 
