@@ -3,12 +3,18 @@
 import json
 import os
 import stat
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from pb_core.checks import check_choice, check_number, check_positive_int, check_seed
-from pb_core.files import write_atomically, write_json_atomically
+from pb_core.files import (
+    check_output_directory,
+    check_output_path,
+    write_atomically,
+    write_json_atomically,
+)
 from pb_core.scoring import (
     GAME_SCORE,
     HOVERING_STEPS,
@@ -118,3 +124,66 @@ def test_scoring_declarations_are_checked():
     assert scoring_of(Env({})) == RETURN
     with pytest.raises(ValueError, match=r"expected a pb_core\.scoring\.EpisodeScoring"):
         scoring_of(Env({"episode_scoring": "steps"}))
+
+
+def test_an_atomic_write_never_changes_the_umask(tmp_path, monkeypatch):
+    # Setting the umask to read it would give a file another thread creates meanwhile
+    # mode 0666: the write must leave the process's umask alone.
+    plain = tmp_path / "plain.json"
+    plain.write_text("{}")  # the mode a plain open gives, under the test's umask
+
+    def refuse(mask):
+        raise AssertionError(f"os.umask({mask:#o}) changed the process's umask")
+
+    monkeypatch.setattr(os, "umask", refuse)
+    path = tmp_path / "result.json"
+    write_json_atomically(path, {"a": 1})
+    assert stat.S_IMODE(path.stat().st_mode) == stat.S_IMODE(plain.stat().st_mode)
+    assert json.loads(path.read_text()) == {"a": 1}
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["plain.json", "result.json"]
+
+
+def _unwritable_directory(tmp_path):
+    """A directory no file can be created in: a read-only one, or, for root (whom the
+    permission bits do not stop), /proc, where nobody creates files."""
+    folder = tmp_path / "read-only"
+    folder.mkdir()
+    folder.chmod(0o555)
+    for candidate in (folder, Path("/proc")):
+        try:
+            (candidate / "probe").touch()
+        except OSError:
+            return candidate
+        (candidate / "probe").unlink()
+    pytest.skip("no directory here refuses a new file")
+
+
+def test_an_output_path_is_checked_without_creating_anything(tmp_path):
+    existing = tmp_path / "model.json"
+    existing.write_text("kept")
+    assert check_output_path(tmp_path / "new" / "model.json", overwrite=False) == (
+        tmp_path / "new" / "model.json")
+    assert check_output_path(existing, overwrite=True) == existing
+    assert check_output_directory(tmp_path / "a" / "b", name="--results") == tmp_path / "a" / "b"
+    unwritable = _unwritable_directory(tmp_path)
+    for path, overwrite, message in (
+        (existing, False, rf"^invalid --out '{existing}': the file exists \(pass --overwrite "
+         r"to replace it\)$"),
+        (tmp_path, True, rf"^invalid --out '{tmp_path}': a directory, expected a file name$"),
+        (existing / "x.json", True, rf"^invalid --out '{existing}/x.json': '{existing}' is a "
+         r"file, expected a directory$"),
+        (unwritable / "sub" / "x.json", True,
+         rf"^invalid --out '{unwritable}/sub/x.json': cannot write in '{unwritable}' \(.+\)$"),
+    ):
+        with pytest.raises(ValueError, match=message):
+            check_output_path(path, overwrite=overwrite)
+    for path, message in (
+        (existing, rf"^invalid --results '{existing}': a file, expected a directory$"),
+        (existing / "results", rf"'{existing}' is a file, expected a directory$"),
+        (unwritable, rf"^invalid --results '{unwritable}': cannot write in '{unwritable}'"),
+    ):
+        with pytest.raises(ValueError, match=message):
+            check_output_directory(path, name="--results")
+    assert existing.read_text() == "kept"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["model.json", "read-only"]
+    assert list((tmp_path / "read-only").iterdir()) == []
