@@ -142,7 +142,8 @@ def build_parser() -> argparse.ArgumentParser:
                                f"{DEFAULT_RESULTS} for paper, leaderboard/<profile>/results)")
     report_parser.add_argument("--out",
                                help="where LEADERBOARD.md and figures/ go (default: "
-                               f"{DEFAULT_OUT}/ for paper, leaderboard/<profile>/)")
+                               f"{DEFAULT_OUT}/ for paper, leaderboard/<profile>/); in an "
+                               "existing directory only those are replaced")
     report_parser.set_defaults(run=cmd_report)
     for name, module, summary in (
         ("leaderboard", leaderboard, "run the figures' cells that have no result yet"),

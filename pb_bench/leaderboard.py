@@ -42,6 +42,7 @@ from pb_bench.results import (
 )
 from pb_bench.reuse import can_serve, derived_result, own_result, representatives, run_identity
 from pb_core.checks import check_choice, check_positive_int
+from pb_core.files import check_output_directory
 
 LOCK_NAME = ".leaderboard.lock"
 
@@ -97,11 +98,16 @@ def run_leaderboard(
     progress: bool = True,
 ) -> RunSummary:
     """Run the cells of ``profile`` (the figures ``only``, default all) that have no result
-    under ``results_dir`` (None: the profile's, :func:`pb_bench.results.profile_dirs`)."""
+    under ``results_dir`` (None: the profile's, :func:`pb_bench.results.profile_dirs`).
+
+    An existing ``results_dir`` is resumed (the module docstring); it is checked before
+    any cell runs (:func:`pb_core.files.check_output_directory`)."""
     check_choice("executor", executor, EXECUTORS)
     check_positive_int("workers", workers)
+    results_dir = check_output_directory(
+        profile_dirs(profile)[0] if results_dir is None else results_dir, name="--results"
+    )
     cells = expand(profile, only, experiments_dir)
-    results_dir = Path(profile_dirs(profile)[0] if results_dir is None else results_dir)
     with results_lock(results_dir):
         remove_temporary_files(results_dir)
         pending: dict[str, Cell] = {}
@@ -175,7 +181,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="a Dask scheduler to run on (with --executor dask)")
     parser.add_argument("--results", type=Path, metavar="DIR",
                         help=f"where the result files go (default {DEFAULT_RESULTS_DIR} for "
-                        "the paper profile, leaderboard/<profile>/results for the others)")
+                        "the paper profile, leaderboard/<profile>/results for the others); an "
+                        "existing directory is resumed: its valid results are kept")
     parser.add_argument("--experiments", type=Path, metavar="DIR",
                         help="a directory of experiment files to use instead of the shipped ones")
 

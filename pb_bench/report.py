@@ -51,7 +51,7 @@ from pb_bench.figures import (
 )
 from pb_bench.report_data import FIGURES, FORMAT_VERSION, Results, load_results
 from pb_bench.results import collect, result_path
-from pb_core.files import write_atomically
+from pb_core.files import check_output_directory, check_output_path, write_atomically
 
 LEADERBOARD_NAME = "LEADERBOARD.md"
 FIGURES_DIR = "figures"
@@ -83,7 +83,14 @@ def write_report(
     every one, or with ``profile`` only those of the profile's current cells
     (:func:`pb_bench.experiments.expand`), so that a result of a changed configuration or
     of another profile is never mixed in; the report then says how many cells are done.
-    With ``readme``, its leaderboard block is rewritten too (:func:`update_readme`)."""
+    With ``readme``, its leaderboard block is rewritten too (:func:`update_readme`).
+
+    ``out_dir`` (and ``readme``) are checked before any result is read
+    (:func:`pb_core.files.check_output_directory`); an existing ``out_dir`` keeps every
+    file but the report's own, which are replaced."""
+    out = check_output_directory(out_dir, name="--out")
+    if readme is not None:
+        check_output_path(readme, overwrite=True, name="README")
     coverage = None
     if profile is None:
         results = load_results(results_dir)
@@ -97,7 +104,6 @@ def write_report(
             f"{len(collection.ignored)} other result files in the directory belong to no "
             "current cell (a changed configuration's) and are not read.\n"
         )
-    out = Path(out_dir)
     rows = row_table(results, resamples, seed)
     verdicts = evaluate_claims(rows, results, resamples, seed)
     styles = Styles(rows)

@@ -7,6 +7,10 @@ on the leaderboard's env (:mod:`pb_bench.envs`: the env's leaderboard keywords, 
 bar shows the iteration, the mean headline metric of the iteration's m sampled
 trajectories and the ETA. The learner is saved with ``learner.save(out)``, the file that
 ``pb-bench evaluate ENV_ID --agent FILE`` and ``agents.load`` read.
+
+``out`` is checked before the training (:func:`pb_core.files.check_output_path`): a path
+that cannot be written is refused at once, and an existing file is replaced only with
+``overwrite`` (``--overwrite``), the rule of every command that writes a file.
 """
 
 from __future__ import annotations
@@ -24,6 +28,7 @@ from agents.base import IterationRecord
 from pb_bench.envs import PROTOCOLS, training_env
 from pb_bench.experiments import env_kwargs
 from pb_core.checks import check_choice, check_positive_int, check_seed
+from pb_core.files import check_output_path
 
 
 def train(
@@ -36,15 +41,14 @@ def train(
     protocol: str = "paper",
     n_trajectories: int | None = None,
     progress: bool = True,
+    overwrite: bool = False,
 ) -> list[IterationRecord]:
     """Train and save the learner (module docstring); its history."""
     check_choice("env id", env_id, pb_envs.ENV_IDS)
     check_choice("protocol", protocol, PROTOCOLS)
     iterations = check_positive_int("iterations", iterations)
     seed = check_seed(seed)
-    out = Path(out)
-    if out.is_dir():
-        raise ValueError(f"invalid out {str(out)!r}: a directory, expected a file name")
+    out = check_output_path(out, overwrite=overwrite)
     params = {} if n_trajectories is None else {
         "n_trajectories": check_positive_int("trajectories", n_trajectories)
     }
@@ -77,13 +81,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="trajectories per iteration (default: the learner's)")
     parser.add_argument("--out", required=True, type=Path, metavar="FILE",
                         help="where to save the learner (agents.load reads it)")
+    parser.add_argument("--overwrite", action="store_true", help="replace an existing --out")
 
 
 def run_from_args(args: argparse.Namespace, prog: str = "pb-bench train") -> int:
     try:
         history = train(
             args.env_id, args.learner, args.out, args.config, args.iterations, args.seed,
-            args.protocol, args.trajectories,
+            args.protocol, args.trajectories, overwrite=args.overwrite,
         )
     except ValueError as error:
         print(f"{prog}: error: {error}", file=sys.stderr)

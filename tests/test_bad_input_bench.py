@@ -1,0 +1,103 @@
+"""Bad input to the pb-bench commands (issue 22, part 3): each gets one line naming the bad
+value and what was expected, before any work, and changes nothing."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import pb_bench.leaderboard
+import pb_bench.report
+import pb_bench.train
+from pb_bench.cli import main
+
+CORRIDOR = "CorridorWorld-PB-v0"
+
+
+def _unwritable_directory(tmp_path: Path) -> Path:
+    """A directory no file can be created in: a read-only one, or, for root (whom the
+    permission bits do not stop), /proc, where nobody creates files."""
+    folder = tmp_path / "read-only"
+    folder.mkdir()
+    folder.chmod(0o555)
+    for candidate in (folder, Path("/proc")):
+        try:
+            (candidate / "probe").touch()
+        except OSError:
+            return candidate
+        (candidate / "probe").unlink()
+    pytest.skip("no directory here refuses a new file")
+
+
+def _one_line(capsys) -> str:
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1, err
+    return err
+
+
+def _no_work(*args, **kwargs):
+    raise AssertionError("the command started its work before checking its output path")
+
+
+# ----- output paths: checked before the work, one overwrite rule --------------------------
+
+
+def test_train_checks_out_before_training_and_overwrites_only_when_asked(
+        tmp_path, monkeypatch, capsys):
+    existing = tmp_path / "model.json"
+    existing.write_text("kept")
+    a_file = tmp_path / "a-file"
+    a_file.write_text("")
+    unwritable = _unwritable_directory(tmp_path)
+    train = ["train", CORRIDOR, "--learner", "nppg", "--iterations", "1", "--trajectories", "2"]
+    with monkeypatch.context() as patch:
+        patch.setattr(pb_bench.train, "training_env", _no_work)
+        for out, expected in (
+            (a_file / "model.json", f"invalid --out '{a_file}/model.json': '{a_file}' is a file, "
+             "expected a directory"),
+            (unwritable / "model.json", f"invalid --out '{unwritable}/model.json': cannot write "
+             f"in '{unwritable}'"),
+            (existing, f"invalid --out '{existing}': the file exists (pass --overwrite to "
+             "replace it)"),
+            (tmp_path, f"invalid --out '{tmp_path}': a directory, expected a file name"),
+        ):
+            assert main([*train, "--out", str(out)]) == 2
+            assert _one_line(capsys).startswith(f"pb-bench train: error: {expected}")
+    assert existing.read_text() == "kept"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a-file", "model.json", "read-only"]
+    assert main([*train, "--out", str(existing), "--overwrite"]) == 0
+    assert '"learner": "nppg"' in existing.read_text()
+
+
+def test_leaderboard_checks_results_before_any_cell(tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(pb_bench.leaderboard, "expand", _no_work)
+    a_file = tmp_path / "a-file"
+    a_file.write_text("")
+    unwritable = _unwritable_directory(tmp_path)
+    for results, expected in (
+        (a_file, f"invalid --results '{a_file}': a file, expected a directory"),
+        (a_file / "results", f"invalid --results '{a_file}/results': '{a_file}' is a file"),
+        (unwritable / "results", f"invalid --results '{unwritable}/results': cannot write in "
+         f"'{unwritable}'"),
+    ):
+        assert main(["leaderboard", "--profile", "smoke", "--results", str(results)]) == 2
+        assert _one_line(capsys).startswith(f"pb-bench leaderboard: error: {expected}")
+
+
+def test_report_checks_out_before_reading_results(tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(pb_bench.report, "load_results", _no_work)
+    monkeypatch.setattr(pb_bench.report, "collect", _no_work)
+    a_file = tmp_path / "a-file"
+    a_file.write_text("")
+    unwritable = _unwritable_directory(tmp_path)
+    for out, expected in (
+        (a_file, f"invalid --out '{a_file}': a file, expected a directory"),
+        (a_file / "report", f"'{a_file}' is a file, expected a directory"),
+        (unwritable, f"invalid --out '{unwritable}': cannot write in '{unwritable}'"),
+    ):
+        with pytest.raises(SystemExit) as exit_info:
+            main(["report", "--results", str(tmp_path), "--out", str(out)])
+        assert exit_info.value.code == 2
+        err = _one_line(capsys)
+        assert err.startswith("pb-bench report: error: ") and expected in err
