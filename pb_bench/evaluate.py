@@ -43,7 +43,8 @@ from agents.episodes import Decide
 from pb_bench import stats
 from pb_bench.evaluation import MakeDecide, evaluate, learner_policy, metric_of
 from pb_bench.experiments import env_kwargs, evaluation_settings
-from pb_core.checks import check_choice
+from pb_bench.memory import check_episodes_fit
+from pb_core.checks import check_choice, check_positive_int
 
 
 def _attribute(spec: str) -> Any:
@@ -129,8 +130,9 @@ def evaluate_agent(
     check_choice("env id", env_id, pb_envs.ENV_IDS)
     settings = evaluation_settings("paper", experiments_dir)
     episodes = settings["episodes"] if episodes is None else episodes
-    label, policy = agent_policy(spec)
     kwargs = env_kwargs(env_id, experiments_dir)
+    check_episodes_fit("episodes", check_positive_int("episodes", episodes), env_id, kwargs)
+    label, policy = agent_policy(spec)
     results = evaluate(env_id, kwargs, episodes, settings["seed"], policy)
     metric, higher_is_better = metric_of(env_id, kwargs)
     return {

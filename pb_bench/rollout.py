@@ -10,6 +10,7 @@ import numpy as np
 
 from agents.episodes import make_vector_env, run_episodes
 from pb_bench.controllers import make_controller
+from pb_bench.memory import check_episodes_fit
 from pb_core.checks import check_positive_int, check_seed
 from pb_core.trajectory import Trajectory
 
@@ -24,7 +25,7 @@ def rollout(
     env_id: str, controller: str, episodes: int, seed: int, num_envs: int = 50
 ) -> list[Trajectory]:
     """``episodes`` episodes of the named controller on ``env_id``, in episode order."""
-    episodes = check_positive_int("episodes", episodes)
+    episodes = check_episodes_fit("episodes", check_positive_int("episodes", episodes), env_id, {})
     num_envs = check_positive_int("num_envs", num_envs)
     env_seed, controller_seed = rollout_seeds(seed)
     env = make_vector_env(env_id, min(num_envs, episodes))

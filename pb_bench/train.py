@@ -27,6 +27,7 @@ import pb_envs
 from agents.base import IterationRecord
 from pb_bench.envs import PROTOCOLS, training_env
 from pb_bench.experiments import env_kwargs
+from pb_bench.memory import check_episodes_fit
 from pb_core.checks import check_choice, check_positive_int, check_seed
 from pb_core.files import check_output_path
 
@@ -53,6 +54,7 @@ def train(
         "n_trajectories": check_positive_int("trajectories", n_trajectories)
     }
     model = agents.make(learner, config=config, env_id=env_id, **params)
+    check_episodes_fit("trajectories", model.n_trajectories, env_id, env_kwargs(env_id))
     env = training_env(env_id, env_kwargs(env_id), protocol, model.num_envs)
     try:
         with tqdm(total=iterations, unit="it", desc=f"{learner} on {env_id}",

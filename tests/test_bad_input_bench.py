@@ -3,6 +3,7 @@ value and what was expected, before any work, and changes nothing."""
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
@@ -101,3 +102,34 @@ def test_report_checks_out_before_reading_results(tmp_path, monkeypatch, capsys)
         assert exit_info.value.code == 2
         err = _one_line(capsys)
         assert err.startswith("pb-bench report: error: ") and expected in err
+
+
+# ----- huge counts: refused with what would fit ------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("args", "prog", "name"),
+    [
+        (["train", CORRIDOR, "--learner", "nppg", "--trajectories", str(10**12), "--out", "{out}"],
+         "pb-bench train", "trajectories"),
+        (["evaluate", CORRIDOR, "--agent", "agents.reference:CorridorNearerExitPolicy",
+          "--episodes", str(10**12)], "pb-bench evaluate", "episodes"),
+        (["rollout", CORRIDOR, "--episodes", str(10**12)], "pb-bench rollout", "episodes"),
+    ],
+)
+def test_a_huge_count_is_refused_with_what_would_fit(tmp_path, capsys, args, prog, name):
+    out = tmp_path / "model.json"
+    argv = [arg.format(out=out) for arg in args]
+    try:
+        status = main(argv)
+    except SystemExit as exit_info:
+        status = exit_info.code
+    assert status == 2
+    err = _one_line(capsys)
+    match = re.fullmatch(
+        rf"{prog}: error: invalid {name} {10**12}: {10**12} episodes of {CORRIDOR} \(up to 200 "
+        rf"steps each\) need up to [\d.]+ TiB, [\d.]+ GiB of memory is available: expected at "
+        r"most ([\d,]+)", err)
+    assert match is not None, err
+    assert 1_000 < int(match.group(1).replace(",", "")) < 10**12
+    assert not out.exists()
