@@ -18,6 +18,12 @@ would get.
     ``observations`` of shape ``(n, *observation_shape)`` and ``actions`` ``(n,)`` ints
     (discrete) or ``(n, k)`` floats (continuous), used for both evaluations.
 
+A ``module:name`` agent's actions are checked at every step (:func:`check_actions`):
+an array of exactly ``(n,)`` ints in the Discrete space or ``(n, k)`` finite numbers
+within the Box, else one line naming the agent, the first bad action and what was
+expected; nothing is rounded, cast or broadcast. An error raised by the agent's own code
+is one line too, saying that the policy receives a batch.
+
 The agent is evaluated exactly as every leaderboard row (:mod:`pb_bench.evaluation`):
 the env with its leaderboard keywords, ``episodes`` held-out episodes from the
 evaluation seed, greedy (the headline) and stochastic. The row printed gives the greedy
@@ -32,9 +38,11 @@ import importlib
 import inspect
 import os
 import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import gymnasium as gym
 import numpy as np
 
 import agents
@@ -84,8 +92,80 @@ def _act_caller(act: Any) -> Any:
     return call
 
 
+def _batch_shape(space: gym.Space, n: int) -> tuple[int, ...]:
+    return (n,) if isinstance(space, gym.spaces.Discrete) else (n, *space.shape)
+
+
+def _expected_actions(space: gym.Space, n: int) -> str:
+    kind = "int" if isinstance(space, gym.spaces.Discrete) else "float"
+    return (f"expected {kind} actions in {space}, an array of shape {_batch_shape(space, n)} for "
+            f"the batch of {n} observations")
+
+
+def _value(array: np.ndarray, index: int) -> str:
+    value = array[index]
+    return repr(value.tolist() if isinstance(value, np.ndarray | np.generic) else value)
+
+
+def check_actions(spec: str, actions: Any, space: gym.Space, n: int) -> np.ndarray:
+    """The agent ``spec``'s ``actions`` for a batch of ``n`` observations, if they are
+    exactly actions of ``space`` (the env's single action space): an array of shape
+    ``(n, *action_shape)``, of ints in a Discrete space (as Gymnasium's
+    ``Discrete.contains`` reads it: a float, even 1.0, is no action), of finite ints or
+    floats within a Box's bounds; else a one-line ValueError naming the agent, the first
+    bad action and what was expected. Nothing is converted: 1.9 is never played as 1."""
+    expected = _expected_actions(space, n)
+    try:
+        array = np.asarray(actions)
+    except (TypeError, ValueError) as error:
+        raise ValueError(
+            f"invalid actions from agent {spec!r}: not an array ({error}), {expected}"
+        ) from None
+    discrete = isinstance(space, gym.spaces.Discrete)
+    if array.shape != _batch_shape(space, n):
+        raise ValueError(f"invalid actions of shape {array.shape} from agent {spec!r}: {expected}")
+    if array.dtype.kind not in ("iu" if discrete else "iuf"):
+        inside = np.zeros(n, dtype=np.bool_)
+    elif discrete:
+        inside = (array >= space.start) & (array < space.start + space.n)
+    else:
+        inside = (np.isfinite(array) & (array >= space.low) & (array <= space.high)).reshape(
+            n, -1).all(axis=1)
+    if not inside.all():
+        index = int(np.flatnonzero(~inside)[0])
+        raise ValueError(
+            f"invalid action {_value(array, index)} ({array.dtype}) from agent {spec!r}: "
+            f"{expected}"
+        )
+    return array
+
+
+def _checked(spec: str, act: Callable[[np.ndarray, np.ndarray], Any], env: Any) -> Decide:
+    """The agent's batch policy ``act(states, rows)`` as the evaluation's ``decide``, its
+    actions checked (:func:`check_actions`); an error raised by the agent's own code is one
+    line that says what the agent is given and must return (the first guess of a new user
+    is a policy of one observation)."""
+    space = env.single_action_space
+
+    def decide(states: np.ndarray, rows: np.ndarray) -> tuple[np.ndarray, None, None]:
+        try:
+            actions = act(states, rows)
+        except Exception as error:
+            detail = str(error).splitlines()[0] if str(error) else "no message"
+            raise ValueError(
+                f"invalid agent {spec!r}: it raised {type(error).__name__} ({detail}) on a batch "
+                f"of observations of shape {states.shape}: the policy receives a batch "
+                f"(n, *observation_shape) and must return a batch of n actions, "
+                f"{_expected_actions(space, len(states))}"
+            ) from error
+        return check_actions(spec, actions, space, len(states)), None, None
+
+    return decide
+
+
 def agent_policy(spec: str) -> tuple[str, MakeDecide]:
-    """(the row's label, the policy) of ``--agent spec`` (module docstring)."""
+    """(the row's label, the policy) of ``--agent spec`` (module docstring); the actions of
+    a ``module:name`` agent are checked (:func:`check_actions`)."""
     if Path(spec).is_file():
         try:
             learner = agents.load(spec)
@@ -102,7 +182,7 @@ def agent_policy(spec: str) -> tuple[str, MakeDecide]:
                 raise ValueError(f"invalid agent {spec!r}: its instances have no act method")
             call = _act_caller(agent.act)
             rng = np.random.default_rng(seed)
-            return lambda states, rows: (call(states, rows, mode, rng), None, None)
+            return _checked(spec, lambda states, rows: call(states, rows, mode, rng), env)
 
         return spec, build
     if callable(getattr(value, "act", None)):
@@ -110,11 +190,11 @@ def agent_policy(spec: str) -> tuple[str, MakeDecide]:
 
         def bind(env: Any, mode: str, seed: int) -> Decide:
             rng = np.random.default_rng(seed)
-            return lambda states, rows: (call(states, rows, mode, rng), None, None)
+            return _checked(spec, lambda states, rows: call(states, rows, mode, rng), env)
 
         return spec, bind
     if callable(value):
-        return spec, lambda env, mode, seed: lambda states, rows: (value(states), None, None)
+        return spec, lambda env, mode, seed: _checked(spec, lambda states, rows: value(states), env)
     raise ValueError(
         f"invalid agent {spec!r}: {type(value).__name__} is not callable, expected a class, an "
         "object with act, or a policy(observations) -> actions"

@@ -133,3 +133,93 @@ def test_a_huge_count_is_refused_with_what_would_fit(tmp_path, capsys, args, pro
     assert match is not None, err
     assert 1_000 < int(match.group(1).replace(",", "")) < 10**12
     assert not out.exists()
+
+
+# ----- the actions of a user's agent: exactly in the space, or one line -----------------
+
+BAD_POLICIES = '''
+import numpy as np
+
+
+def constant(value):
+    return lambda observations: np.full(len(observations), value)
+
+
+above_one, below_one, negative, not_a_number, seven = (
+    constant(1.9), constant(0.7), constant(-0.5), constant(np.nan), constant(7))
+
+
+def flat(observations):
+    return np.zeros(len(observations))
+
+
+def one_action(observations):
+    return 0
+
+
+def per_observation(observation):
+    position, velocity = observation
+    return int(velocity > 0)
+
+
+def out_of_bounds(observations):
+    return np.full((len(observations), 4), 1.5)
+
+
+class Halves:
+    def act(self, observations, deterministic=False):
+        return np.full(len(observations), 0.5)
+
+
+HALVES = Halves()
+'''
+
+
+@pytest.fixture
+def bad_policies(tmp_path, monkeypatch):
+    (tmp_path / "bad_policies.py").write_text(BAD_POLICIES)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    return "bad_policies"
+
+
+DISCRETE = ("expected int actions in Discrete(2), an array of shape (3,) for the batch of 3 "
+            "observations")
+
+
+@pytest.mark.parametrize(
+    ("env_id", "agent", "episodes", "message"),
+    [
+        (CORRIDOR, "above_one", 3, "invalid action 1.9 (float64) from agent "
+         f"'bad_policies:above_one': {DISCRETE}"),
+        (CORRIDOR, "below_one", 3, f"invalid action 0.7 (float64) from agent "
+         f"'bad_policies:below_one': {DISCRETE}"),
+        (CORRIDOR, "negative", 3, f"invalid action -0.5 (float64) from agent "
+         f"'bad_policies:negative': {DISCRETE}"),
+        (CORRIDOR, "not_a_number", 3, f"invalid action nan (float64) from agent "
+         f"'bad_policies:not_a_number': {DISCRETE}"),
+        (CORRIDOR, "seven", 3, f"invalid action 7 (int64) from agent 'bad_policies:seven': "
+         f"{DISCRETE}"),
+        (CORRIDOR, "HALVES", 3, f"invalid action 0.5 (float64) from agent 'bad_policies:HALVES': "
+         f"{DISCRETE}"),
+        (CORRIDOR, "one_action", 3, "invalid actions of shape () from agent "
+         f"'bad_policies:one_action': {DISCRETE}"),
+        ("HelicopterHover-PB-v0", "flat", 4, "invalid actions of shape (4,) from agent "
+         "'bad_policies:flat': expected float actions in Box(-1.0, 1.0, (4,), float64), an "
+         "array of shape (4, 4) for the batch of 4 observations"),
+        ("HelicopterHover-PB-v0", "out_of_bounds", 4, "invalid action [1.5, 1.5, 1.5, 1.5] "
+         "(float64) from agent 'bad_policies:out_of_bounds': expected float actions in "
+         "Box(-1.0, 1.0, (4,), float64), an array of shape (4, 4) for the batch of 4 "
+         "observations"),
+        ("MountainCar-PB-v0", "per_observation", 3, "invalid agent 'bad_policies:per_observation': "
+         "it raised ValueError (too many values to unpack (expected 2)) on a batch of "
+         "observations of shape (3, 2): the policy receives a batch (n, *observation_shape) "
+         "and must return a batch of n actions, expected int actions in Discrete(3), an array "
+         "of shape (3,) for the batch of 3 observations"),
+    ],
+)
+def test_an_agents_action_not_exactly_in_the_space_is_one_line(
+        bad_policies, capsys, env_id, agent, episodes, message):
+    status = main(["evaluate", env_id, "--agent", f"{bad_policies}:{agent}",
+                   "--episodes", str(episodes)])
+    assert status == 2
+    assert _one_line(capsys) == f"pb-bench evaluate: error: {message}"
