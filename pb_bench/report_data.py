@@ -25,7 +25,10 @@ learner, a temporary file of an atomic write) is not read.
 
 A learner's history holds iterations 1..``iterations`` in order; its **final score** is
 the greedy evaluation mean at its last evaluation (``protocol.md``); a controller or the
-optimum has one evaluation, at iteration 0, and an empty history.
+optimum has one evaluation, at iteration 0, and an empty history. An evaluation's
+``mean`` is a summary of its ``per_episode`` values, which must not be empty: a file
+whose mean is not theirs (to :data:`MEAN_TOLERANCE`) was edited or damaged, and is
+refused rather than reported with either number.
 
 **Rows.** The cells of one leaderboard row share their figure, env, env keywords, kind,
 label, protocol, variant and demonstrations, and differ only in their seed: cells that
@@ -60,6 +63,9 @@ FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "fig7")
 KINDS = ("learner", "controller", "optimum")
 PROTOCOLS = ("paper", "authors")
 RESULT_NAME = re.compile(r"^[0-9a-f]{16}\.json$")
+MEAN_TOLERANCE = 1e-9
+"""How far an evaluation's ``mean`` may be from its per-episode values' mean (the
+runner's ``numpy.mean`` and ``math.fsum`` differ in the last bits)."""
 
 ROW_FIELDS = (
     "figure", "env_id", "env_kwargs", "kind", "label", "protocol", "variant", "demonstrations"
@@ -265,9 +271,16 @@ def _check_evaluations(check: _Checker, document: dict[str, Any], config: dict[s
             result = check.get(entry, mode, prefix, "object", nullable=mode == "stochastic")
             if result is None:
                 continue
-            check.get(result, "mean", f"{prefix}{mode}.", "number")
-            check.numbers(check.get(result, "per_episode", f"{prefix}{mode}.", "list"),
-                          f"{prefix}{mode}.per_episode")
+            mean = check.get(result, "mean", f"{prefix}{mode}.", "number")
+            field = f"{prefix}{mode}.per_episode"
+            values = check.get(result, "per_episode", f"{prefix}{mode}.", "list")
+            check.numbers(values, field)
+            if not values:
+                check.fail(field, "is empty, expected the value of each evaluation episode")
+            recomputed = math.fsum(values) / len(values)
+            if not math.isclose(mean, recomputed, rel_tol=MEAN_TOLERANCE, abs_tol=MEAN_TOLERANCE):
+                check.fail(f"{prefix}{mode}.mean", f"is {mean!r} but the mean of its {len(values)} "
+                           f"per_episode values is {recomputed!r} (an edited or damaged file)")
     if config["kind"] == "learner" and previous != config["iterations"]:
         check.fail(
             "evaluations",

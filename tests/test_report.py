@@ -280,6 +280,16 @@ def _rewrite(path: Path, document: dict, name: str | None = None) -> Path:
          "field 'evaluations[0].greedy.mean' is '30', expected a number"),
         (lambda d: {**d, "policy_file": "fig4/absent.policy.json"},
          "field 'policy_file' is 'fig4/absent.policy.json', not a file in the results directory"),
+        (lambda d: {**d, "evaluations": [
+            d["evaluations"][0],
+            {**d["evaluations"][1], "stochastic": {"mean": 99.0, "per_episode": [30.5, 31.5]}}]},
+         "field 'evaluations[1].stochastic.mean' is 99.0 but the mean of its 2 per_episode "
+         "values is 31.0 (an edited or damaged file)"),
+        (lambda d: {**d, "evaluations": [
+            {**d["evaluations"][0], "greedy": {"mean": 30.0, "per_episode": []}},
+            d["evaluations"][1]]},
+         "field 'evaluations[0].greedy.per_episode' is empty, expected the value of each "
+         "evaluation episode"),
     ],
 )
 def test_a_bad_file_is_one_clear_error(tmp_path, change, message):
@@ -295,6 +305,24 @@ def test_a_bad_file_is_one_clear_error(tmp_path, change, message):
     assert text.startswith(f"invalid result file '{path}': ")
     assert message.format(hash=document["hash"]) in text
     assert "\n" not in text
+
+
+def test_an_edited_final_score_is_refused_not_reported(tmp_path, capsys):
+    # The summary is the mean of the per-episode values: a file whose final greedy mean
+    # was edited to 1.0 over episodes of 2,000 steps is refused, never reported as 1.0.
+    path, document = _one_cell(tmp_path / "results")
+    edited = json.loads(path.read_text())
+    edited["evaluations"][-1]["greedy"] = {"mean": 1.0, "per_episode": [2000.0, 2000.0, 2000.0]}
+    path.write_text(json.dumps(edited))
+    out = tmp_path / "out"
+    with pytest.raises(SystemExit) as exit_info:
+        main(["report", "--every-file", "--results", str(tmp_path / "results"), "--out", str(out)])
+    assert exit_info.value.code == 2
+    assert capsys.readouterr().err == (
+        f"pb-bench report: error: invalid result file '{path}': field "
+        "'evaluations[1].greedy.mean' is 1.0 but the mean of its 3 per_episode values is "
+        "2000.0 (an edited or damaged file)\n")
+    assert not out.exists()
 
 
 def test_a_file_under_another_name_or_folder_is_an_error(tmp_path):
