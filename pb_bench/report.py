@@ -13,14 +13,24 @@ aggregates each row over its seeds (:mod:`pb_bench.aggregate`), judges the paper
   ``figures/policies.png`` when Figure 4's learner cells saved their policies, and
   ``figures/pacman.gif`` (:mod:`pb_bench.animation`) when Figure 7's did.
 
-The report owns those files: a figure without results has its old PNG removed, so the
-folder always matches the Markdown. The same results give the same bytes (no dates, no
-absolute paths, sorted files, seeded intervals, deterministic PNGs).
+The report owns those files, ``LEADERBOARD.md`` and the whole ``figures/`` folder, and
+nothing else in ``out`` (for the paper profile, ``leaderboard/``, which also holds
+``results/``): a figure without results has no PNG, so the folder always matches the
+Markdown. A report is all or nothing: it is drawn into a hidden folder
+``out/.report-*.tmp`` and swapped in once complete (the old ``figures/`` renamed
+aside, the new one renamed into place, then ``LEADERBOARD.md`` replaced, each an atomic
+rename), so a report that fails leaves the old one as it was. A reader may find no
+``figures/`` for the instant between two renames; a killed report may leave its hidden
+folder, which is safe to delete. The README's block is rewritten after the swap. The
+same results give the same bytes (no dates, no absolute paths, sorted files, seeded
+intervals, deterministic PNGs).
 """
 
 from __future__ import annotations
 
 import os
+import shutil
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -57,6 +67,8 @@ LEADERBOARD_NAME = "LEADERBOARD.md"
 FIGURES_DIR = "figures"
 POLICIES_NAME = "policies.png"
 PACMAN_NAME = "pacman.gif"
+STAGING_PREFIX = ".report-"
+"""The hidden folder in ``out`` where a report is drawn before it is swapped in."""
 
 
 @dataclass(frozen=True)
@@ -107,36 +119,58 @@ def write_report(
     rows = row_table(results, resamples, seed)
     verdicts = evaluate_claims(rows, results, resamples, seed)
     styles = Styles(rows)
-    figures_dir = out / FIGURES_DIR
-    written = []
-    for figure in FIGURES:
-        path = figures_dir / f"{figure}.png"
-        figure_rows = rows[rows["figure"] == figure]
-        if figure_rows.empty:
-            path.unlink(missing_ok=True)
-            continue
-        learning_figure(figure, figure_rows, results, styles, path, resamples, seed)
-        written.append(path)
-    choices = policy_choices(rows, results)
-    policies = figures_dir / POLICIES_NAME
-    if choices:
-        policies_figure(choices, results, policies)
-        written.append(policies)
-    else:
-        policies.unlink(missing_ok=True)
-    pacman = figures_dir / PACMAN_NAME
-    pacman_caption = pacman_gif(results, pacman)
-    if pacman_caption is not None:
-        written.append(pacman)
-    markdown = out / LEADERBOARD_NAME
-    relative = Path(os.path.relpath(Path(results_dir).resolve(), out.resolve())).as_posix()
-    text = leaderboard_markdown(
-        results, rows, verdicts, relative, bool(choices), resamples, seed, coverage,
-        pacman_caption,
-    )
-    write_atomically(markdown, lambda stream: stream.write(text.encode("utf-8")))
+    out.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(dir=out, prefix=STAGING_PREFIX, suffix=".tmp"))
+    try:
+        figures_dir = staging / FIGURES_DIR
+        figures_dir.mkdir()  # a plain mkdir's mode: the folder is renamed into place
+        names = []
+        for figure in FIGURES:
+            figure_rows = rows[rows["figure"] == figure]
+            if not figure_rows.empty:
+                learning_figure(figure, figure_rows, results, styles,
+                                figures_dir / f"{figure}.png", resamples, seed)
+                names.append(f"{figure}.png")
+        choices = policy_choices(rows, results)
+        if choices:
+            policies_figure(choices, results, figures_dir / POLICIES_NAME)
+            names.append(POLICIES_NAME)
+        pacman_caption = pacman_gif(results, figures_dir / PACMAN_NAME)
+        if pacman_caption is not None:
+            names.append(PACMAN_NAME)
+        relative = Path(os.path.relpath(Path(results_dir).resolve(), out.resolve())).as_posix()
+        text = leaderboard_markdown(
+            results, rows, verdicts, relative, bool(choices), resamples, seed, coverage,
+            pacman_caption,
+        )
+        write_atomically(staging / LEADERBOARD_NAME,
+                         lambda stream: stream.write(text.encode("utf-8")))
+        _swap_in(staging, out)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
     updated = readme is not None and update_readme(readme, out, rows)
-    return Report(markdown, tuple(written), len(results.cells), Path(readme) if updated else None)
+    return Report(out / LEADERBOARD_NAME, tuple(out / FIGURES_DIR / name for name in names),
+                  len(results.cells), Path(readme) if updated else None)
+
+
+def _swap_in(staging: Path, out: Path) -> None:
+    """Move the report drawn in ``staging`` over the one in ``out``: the old ``figures/``
+    is renamed into ``staging`` (which is then deleted), the new one renamed into place,
+    then ``LEADERBOARD.md`` replaced; if a rename fails, the old folder is put back."""
+    figures, replaced = out / FIGURES_DIR, staging / "replaced"
+    if figures.exists():
+        os.rename(figures, replaced)
+    try:
+        os.rename(staging / FIGURES_DIR, figures)
+        try:
+            os.replace(staging / LEADERBOARD_NAME, out / LEADERBOARD_NAME)
+        except BaseException:
+            os.rename(figures, staging / FIGURES_DIR)
+            raise
+    except BaseException:
+        if replaced.exists():
+            os.rename(replaced, figures)
+        raise
 
 
 README_START = "<!-- leaderboard: the block up to its end marker is written by pb-bench report -->"

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 import agents
+from pb_bench import report as pb_report
 from pb_bench import stats
 from pb_bench.aggregate import row_table
 from pb_bench.claims import evaluate_claims
@@ -238,6 +239,45 @@ def test_policies_png_from_saved_learners(tmp_path):
     assert corridor.shape == (1, 400) and set(np.unique(corridor)) <= {0, 1}
 
 
+def _tree(folder: Path) -> dict[str, bytes | None]:
+    """Every file and folder under ``folder``, hidden ones too: its bytes, None for a folder."""
+    return {p.relative_to(folder).as_posix(): None if p.is_dir() else p.read_bytes()
+            for p in sorted(folder.rglob("*"))}
+
+
+@pytest.mark.slow  # three reports of Figure 5: about 6 s
+def test_a_report_that_fails_after_its_figures_leaves_the_old_one_whole(tmp_path, monkeypatch):
+    results, out = tmp_path / "results", tmp_path / "out"
+    cells = [c for c in fx.fixture_cells(seeds=2, iterations=4) if c["config"]["figure"] == "fig5"]
+    _write(results, cells)
+    write_report(results, out)
+    (out / "notes.txt").write_text("not the report's")
+    (out / "figures" / "fig1.png").write_bytes(b"a figure of results since deleted")
+    before = _tree(out)
+    changed = cells[0]
+    fx.write(results, fx.document(changed["config"], 2 * changed["evaluations"][-1]["greedy"][
+        "mean"]))
+
+    def fail_after_the_figures(results_table, path):
+        assert (path.parent / "fig5.png").read_bytes() != before["figures/fig5.png"]
+        raise RuntimeError("the GIF failed")
+
+    with monkeypatch.context() as patch:
+        patch.setattr(pb_report, "pacman_gif", fail_after_the_figures)
+        with pytest.raises(RuntimeError, match="the GIF failed"):
+            write_report(results, out)
+    assert _tree(out) == before
+    written = write_report(results, out)
+    assert written.figures == (out / "figures" / "fig5.png",)
+    after = _tree(out)
+    assert sorted(after) == ["LEADERBOARD.md", "figures", "figures/fig5.png", "notes.txt"]
+    assert after["figures/fig5.png"] != before["figures/fig5.png"]
+    assert after["LEADERBOARD.md"] != before["LEADERBOARD.md"]
+    plain = tmp_path / "plain"
+    plain.mkdir()
+    assert (out / "figures").stat().st_mode == plain.stat().st_mode
+
+
 # ----- bad files -------------------------------------------------------------------
 
 
@@ -310,7 +350,7 @@ def test_a_bad_file_is_one_clear_error(tmp_path, change, message):
 def test_an_edited_final_score_is_refused_not_reported(tmp_path, capsys):
     # The summary is the mean of the per-episode values: a file whose final greedy mean
     # was edited to 1.0 over episodes of 2,000 steps is refused, never reported as 1.0.
-    path, document = _one_cell(tmp_path / "results")
+    path, _ = _one_cell(tmp_path / "results")
     edited = json.loads(path.read_text())
     edited["evaluations"][-1]["greedy"] = {"mean": 1.0, "per_episode": [2000.0, 2000.0, 2000.0]}
     path.write_text(json.dumps(edited))
