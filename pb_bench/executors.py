@@ -10,7 +10,23 @@ which alone writes files, so a cluster needs no shared file system.
   the parent), each single-threaded: ``OMP_NUM_THREADS=1`` is in their environment (set
   in the parent's environment while the pool runs, since the BLAS reads it when numpy is
   imported, before any initializer could run), and LightGBM gets ``num_threads``
-  explicitly from the learners.
+  explicitly from the learners. The workers never outlive the run:
+
+  - the iterator ended early (closed, or an exception in the caller, Ctrl-C's
+    KeyboardInterrupt included) terminates them (SIGTERM) instead of waiting for their
+    cells;
+  - they start with SIGINT blocked (the mask of the thread that spawns them, inherited
+    through exec), so Ctrl-C, which the terminal sends to the whole process group,
+    reaches the parent alone, which ends them, and no worker prints a traceback;
+  - a worker whose parent dies without ending it (SIGKILL, a crash) exits within
+    :data:`PARENT_POLL_SECONDS`: a watchdog thread started by the pool's initializer
+    polls ``os.getppid()`` against the parent's pid, which the initializer is given (so
+    a parent that died before the worker started is seen too). The resource tracker
+    then exits by itself, once every process holding its pipe is gone. Polling was
+    chosen over Linux's ``prctl(PR_SET_PDEATHSIG)``: that signal is sent when the
+    *thread* that spawned the worker exits, not the process (a pool driven from a
+    short-lived thread would lose its workers early), it needs ctypes and exists on
+    Linux only, while ``getppid`` changes on every POSIX system when the parent dies.
 - ``"dask"``: Dask's ``distributed``: a :class:`distributed.LocalCluster` of ``workers``
   single-threaded worker processes listening on loopback (127.0.0.1) only, or, given
   ``scheduler`` (``tcp://host:port``), the cluster of that scheduler, whose workers must
@@ -26,6 +42,9 @@ import contextlib
 import logging
 import multiprocessing
 import os
+import signal
+import threading
+import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Any
@@ -33,6 +52,8 @@ from typing import Any
 from pb_core.checks import check_choice, check_positive_int
 
 EXECUTORS = ("local", "dask")
+PARENT_POLL_SECONDS = 0.5
+"""How often a local worker checks that its parent is alive."""
 DASK_RETRIES = 2
 """How many times a Dask task that failed (its worker lost, or an error) is run again."""
 
@@ -51,14 +72,53 @@ def single_threaded_children() -> Iterator[None]:
             os.environ["OMP_NUM_THREADS"] = before
 
 
+def _watch_parent(parent: int) -> None:
+    """Exit the moment ``os.getppid()`` is no longer ``parent``: the parent died."""
+    while os.getppid() == parent:
+        time.sleep(PARENT_POLL_SECONDS)
+    os._exit(1)
+
+
+def start_worker(parent: int) -> None:
+    """The initializer of every local worker: the watchdog of its parent ``parent``
+    (module docstring), a daemon thread, so it never keeps a worker alive."""
+    threading.Thread(target=_watch_parent, args=(parent,), name="pb-bench-parent-watch",
+                     daemon=True).start()
+
+
+@contextlib.contextmanager
+def sigint_blocked() -> Iterator[None]:
+    """SIGINT blocked in this thread meanwhile (a SIGINT that comes is delivered after), so
+    the processes it spawns start with SIGINT blocked."""
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
+
+def _terminate_workers(pool: ProcessPoolExecutor) -> None:
+    # The pool's own table of its processes: Python 3.11 has no public way to end them.
+    for process in list((pool._processes or {}).values()):
+        process.terminate()
+
+
 def _local(function: Callable, items: Sequence[Any], workers: int) -> Iterator[tuple[Any, Any]]:
+    if not items:
+        return
     context = multiprocessing.get_context("spawn")
-    with single_threaded_children(), ProcessPoolExecutor(workers, mp_context=context) as pool:
-        futures = {pool.submit(function, item): item for item in items}
+    with single_threaded_children(), ProcessPoolExecutor(
+        workers, mp_context=context, initializer=start_worker, initargs=(os.getpid(),)
+    ) as pool:
         try:
+            with sigint_blocked():  # the workers are spawned by submit
+                futures = {pool.submit(function, item): item for item in items}
             for future in as_completed(futures):
                 error = future.exception()
                 yield futures[future], future.result() if error is None else error
+        except BaseException:  # closed early, or interrupted: the cells left are not wanted
+            _terminate_workers(pool)
+            raise
         finally:
             pool.shutdown(wait=True, cancel_futures=True)
 
@@ -67,6 +127,8 @@ def _dask(
     function: Callable, items: Sequence[Any], workers: int, scheduler: str | None,
     keys: Sequence[str],
 ) -> Iterator[tuple[Any, Any]]:
+    if not items:
+        return
     try:
         import distributed
     except ImportError:
@@ -113,13 +175,12 @@ def run_tasks(
     keys: Sequence[str] | None = None,
 ) -> Iterator[tuple[Any, Any]]:
     """``(item, function(item) or its exception)`` as each finishes (module docstring);
-    ``keys`` name the Dask tasks (unique; default: their positions)."""
+    ``keys`` name the Dask tasks (unique; default: their positions). A generator: close it
+    (``contextlib.closing``) when leaving it before its end, which ends the workers."""
     check_choice("executor", executor, EXECUTORS)
     workers = check_positive_int("workers", workers)
     if scheduler is not None and executor != "dask":
         raise ValueError(f"invalid scheduler {scheduler!r}: a scheduler needs --executor dask")
-    if not items:
-        return iter(())
     if executor == "local":
         return _local(function, items, workers)
     keys = [f"task-{k}" for k in range(len(items))] if keys is None else list(keys)

@@ -3,14 +3,19 @@
 The figures (:mod:`pb_bench.experiments`) are expanded into cells under a profile
 (``smoke``: tiny budgets, the whole pipeline in minutes; ``paper``: the paper's
 budgets). A cell whose result file exists and is valid (:mod:`pb_bench.results`: same
-hash, same config) is skipped; the others run on the executor
-(:mod:`pb_bench.executors`, local processes or Dask) and each result is written by this
-process, atomically, as soon as its cell finishes. So a killed run resumes where it
-stopped: the cells it finished are kept as they are, the one it was running is run
-again, and no partial file is ever read (the temporary files a killed run leaves are
-deleted when the next run starts). Cells that are the same run in several figures are
-run once (:mod:`pb_bench.reuse`). A progress bar shows the cells done out of the
-expansion's total and an ETA.
+hash, same config) and whose kept policy, if its figure keeps one, loads is skipped (a
+truncated or damaged ``.policy.json`` has its cell run again, with a line saying so);
+the others run on the executor (:mod:`pb_bench.executors`, local processes or Dask)
+and each result is written by this process, atomically, as soon as its cell finishes.
+So a killed run resumes where it stopped: the cells it finished are kept as they are,
+the one it was running is run again, and no partial file is ever read (the temporary
+files a killed run leaves are deleted when the next run starts). Cells that are the
+same run in several figures are run once (:mod:`pb_bench.reuse`). A progress bar shows
+the cells done out of the expansion's total and an ETA.
+
+SIGINT (Ctrl-C) and SIGTERM stop the command: its workers are terminated, the cells
+finished are kept, and one line says so (status 130 or 143). Its workers also exit by
+themselves within a second when the command is killed (:mod:`pb_bench.executors`).
 
 One run at a time writes a results directory: the run holds an exclusive lock on
 ``<results>/.leaderboard.lock`` (released by the system however the run ends).
@@ -22,6 +27,7 @@ import argparse
 import contextlib
 import fcntl
 import os
+import signal
 import sys
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
@@ -29,6 +35,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+import agents
 from pb_bench.cells import run_cell
 from pb_bench.executors import EXECUTORS, run_tasks
 from pb_bench.experiments import FIGURES, PROFILES, Cell, expand
@@ -76,6 +83,19 @@ def results_lock(results_dir: Path) -> Iterator[None]:
             fcntl.flock(lock, fcntl.LOCK_UN)
 
 
+def kept_policy_problem(results_dir: Path, document: dict) -> str | None:
+    """Why the policy file a done cell kept (``policy_file``) cannot be loaded, a truncated
+    or damaged copy; None when it loads with ``agents.load`` or the cell keeps none."""
+    if "policy_file" not in document:
+        return None
+    try:
+        agents.load(results_dir / document["policy_file"])
+    except Exception as error:  # whatever stops it loading, the kept policy is of no use
+        detail = str(error).splitlines()[0] if str(error) else type(error).__name__
+        return f"its kept policy {document['policy_file']!r} cannot be loaded ({detail})"
+    return None
+
+
 def cell_name(cell: Cell) -> str:
     """``fig4/<hash> (label, env, protocol, seed)``, for messages."""
     config = cell.config
@@ -114,6 +134,11 @@ def run_leaderboard(
         done: dict[str, list[dict]] = {}
         for cell in cells:
             document = existing_result(results_dir, cell.config)
+            problem = None if document is None else kept_policy_problem(results_dir, document)
+            if problem is not None:
+                tqdm.write(f"pb-bench leaderboard: cell {cell_name(cell)}: {problem}; running "
+                           "the cell again", file=sys.stderr)
+                document = None
             if document is None:
                 pending.setdefault(config_hash(cell.config), cell)
             else:
@@ -144,23 +169,25 @@ def run_leaderboard(
                 run_cell, runnable, executor, workers, scheduler,
                 keys=[f"pb-bench-cell-{config_hash(run.config)}" for run in runnable],
             )
-            for run, outcome in outcomes:
-                first, _, others = plan[run_identity(run.config)]
-                if isinstance(outcome, BaseException):
-                    message = f"{type(outcome).__name__}: {outcome}".splitlines()[0]
-                    for cell in (first, *others):
-                        failed.append((cell, message))
-                        bar.write(f"pb-bench leaderboard: cell {cell_name(cell)} failed: "
-                                  f"{message}", file=sys.stderr)
-                        bar.update()
-                    continue
-                write_result(results_dir, *own_result(first, outcome.document, outcome.policy))
-                bar.update()
-                for cell in others:
-                    write_result(results_dir, *derived_result(
-                        cell, outcome.document, results_dir, outcome.policy))
-                    reused += 1
+            with contextlib.closing(outcomes):  # however the loop ends, the workers end
+                for run, outcome in outcomes:
+                    first, _, others = plan[run_identity(run.config)]
+                    if isinstance(outcome, BaseException):
+                        message = f"{type(outcome).__name__}: {outcome}".splitlines()[0]
+                        for cell in (first, *others):
+                            failed.append((cell, message))
+                            bar.write(f"pb-bench leaderboard: cell {cell_name(cell)} failed: "
+                                      f"{message}", file=sys.stderr)
+                            bar.update()
+                        continue
+                    write_result(results_dir, *own_result(first, outcome.document,
+                                                          outcome.policy))
                     bar.update()
+                    for cell in others:
+                        write_result(results_dir, *derived_result(
+                            cell, outcome.document, results_dir, outcome.policy))
+                        reused += 1
+                        bar.update()
     return RunSummary(len(pending) - len(failed) - reused, reused, total - len(pending), failed)
 
 
@@ -187,22 +214,64 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="a directory of experiment files to use instead of the shipped ones")
 
 
+class Stopped(BaseException):
+    """SIGINT or SIGTERM ended the run (:func:`stopping_on_signals`). A BaseException, as
+    KeyboardInterrupt is, so that no ``except Exception`` on the way takes it for a cell's
+    error."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
+
+
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+
+@contextlib.contextmanager
+def stopping_on_signals() -> Iterator[None]:
+    """Meanwhile, SIGINT and SIGTERM raise :class:`Stopped` in the main thread, which ends
+    the run as an exception does (the workers terminated, the lock released, no partial
+    file); the first one only: the others are ignored while the run ends. The handlers
+    before are restored after."""
+
+    def stop(signum: int, frame: object) -> None:
+        for name in STOP_SIGNALS:
+            signal.signal(name, signal.SIG_IGN)
+        raise Stopped(signum)
+
+    previous = {name: signal.signal(name, stop) for name in STOP_SIGNALS}
+    try:
+        yield
+    finally:
+        for name, handler in previous.items():
+            signal.signal(name, handler)
+
+
 def run_from_args(args: argparse.Namespace, prog: str = "pb-bench leaderboard") -> int:
+    """The command: its summary line, and its status: 0, 1 if a cell failed, 2 for bad
+    arguments, 128 + the signal's number when SIGINT (130) or SIGTERM (143) stopped it,
+    with one line saying where the finished cells are."""
     if args.scheduler is not None and args.executor != "dask":
         print(f"{prog}: error: --scheduler needs --executor dask", file=sys.stderr)
         return 2
-    try:
-        summary = run_leaderboard(
-            args.profile, args.only, args.workers, args.executor, args.scheduler, args.results,
-            args.experiments,
-        )
-    except ValueError as error:
-        print(f"{prog}: error: {error}", file=sys.stderr)
-        return 2
+    results = args.results or profile_dirs(args.profile)[0]
+    with stopping_on_signals():
+        try:
+            summary = run_leaderboard(
+                args.profile, args.only, args.workers, args.executor, args.scheduler,
+                args.results, args.experiments,
+            )
+        except ValueError as error:
+            print(f"{prog}: error: {error}", file=sys.stderr)
+            return 2
+        except Stopped as stopped:
+            print(f"{prog}: stopped by {signal.Signals(stopped.signum).name}: the cells that "
+                  f"finished are kept in {results} (run the same command again to resume)",
+                  file=sys.stderr)
+            return 128 + stopped.signum
     print(
         f"{args.profile} profile: {summary.ran} cells run, {summary.reused} taken from the same "
         f"run in another figure, {summary.skipped} already done, "
-        f"{len(summary.failed)} failed; results in "
-        f"{args.results or profile_dirs(args.profile)[0]}"
+        f"{len(summary.failed)} failed; results in {results}"
     )
     return 1 if summary.failed else 0

@@ -23,7 +23,7 @@ from pb_bench.cli import main
 from pb_bench.evaluation import evaluate, learner_policy
 from pb_bench.executors import run_tasks
 from pb_bench.experiments import expand
-from pb_bench.leaderboard import run_leaderboard
+from pb_bench.leaderboard import cell_name, run_leaderboard
 from pb_bench.results import collect, config_hash, read_result, result_path
 from pb_bench.reuse import run_identity
 
@@ -168,6 +168,30 @@ def test_a_killed_run_resumes_into_a_clean_runs_files(smoke, tmp_path):
     assert set(after) == set(result_files(clean))
     for name in after:
         assert numbers(read_result(results / "fig5" / name)) == numbers(read_result(clean / name))
+
+
+def test_a_resumed_run_runs_again_a_cell_whose_kept_policy_is_truncated(smoke, tmp_path, capsys):
+    results = tmp_path / "results"
+    shutil.copytree(smoke[0] / "fig4", results / "fig4")
+    cell = next(c for c in expand("smoke", ["fig4"]) if c.save_policy
+                and c.config["env_id"] == CORRIDOR and c.config["label"] == "NPPG (tuned)")
+    policy = results / read_result(result_path(results, cell.config))["policy_file"]
+    whole = policy.read_bytes()
+    policy.write_bytes(whole[: len(whole) // 2])
+    before = result_files(results / "fig4")
+    summary = run_leaderboard("smoke", ["fig4"], workers=1, results_dir=results, progress=False)
+    assert (summary.ran, summary.skipped, summary.failed) == (1, len(before) - 1, [])
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert line.startswith(f"pb-bench leaderboard: cell {cell_name(cell)}: its kept policy "
+                           f"'fig4/{policy.name}' cannot be loaded (invalid learner file ")
+    assert line.endswith("; running the cell again")
+    assert policy.read_bytes() == whole
+    after = result_files(results / "fig4")
+    name = result_path(results, cell.config).name
+    assert {k: v for k, v in after.items() if k != name} == {
+        k: v for k, v in before.items() if k != name}
+    assert numbers(read_result(results / "fig4" / name)) == numbers(
+        read_result(smoke[0] / "fig4" / name))
 
 
 def test_changing_one_parameter_recomputes_exactly_that_cell(smoke, tmp_path):
