@@ -4,9 +4,9 @@ value and what was expected, before any work, and changes nothing."""
 from __future__ import annotations
 
 import re
-from pathlib import Path
 
 import pytest
+from path_helpers import unwritable_directory
 
 import pb_bench.leaderboard
 import pb_bench.report
@@ -14,21 +14,6 @@ import pb_bench.train
 from pb_bench.cli import main
 
 CORRIDOR = "CorridorWorld-PB-v0"
-
-
-def _unwritable_directory(tmp_path: Path) -> Path:
-    """A directory no file can be created in: a read-only one, or, for root (whom the
-    permission bits do not stop), /proc, where nobody creates files."""
-    folder = tmp_path / "read-only"
-    folder.mkdir()
-    folder.chmod(0o555)
-    for candidate in (folder, Path("/proc")):
-        try:
-            (candidate / "probe").touch()
-        except OSError:
-            return candidate
-        (candidate / "probe").unlink()
-    pytest.skip("no directory here refuses a new file")
 
 
 def _one_line(capsys) -> str:
@@ -50,7 +35,7 @@ def test_train_checks_out_before_training_and_overwrites_only_when_asked(
     existing.write_text("kept")
     a_file = tmp_path / "a-file"
     a_file.write_text("")
-    unwritable = _unwritable_directory(tmp_path)
+    unwritable = unwritable_directory(tmp_path)
     train = ["train", CORRIDOR, "--learner", "nppg", "--iterations", "1", "--trajectories", "2"]
     with monkeypatch.context() as patch:
         patch.setattr(pb_bench.train, "training_env", _no_work)
@@ -75,7 +60,7 @@ def test_leaderboard_checks_results_before_any_cell(tmp_path, monkeypatch, capsy
     monkeypatch.setattr(pb_bench.leaderboard, "expand", _no_work)
     a_file = tmp_path / "a-file"
     a_file.write_text("")
-    unwritable = _unwritable_directory(tmp_path)
+    unwritable = unwritable_directory(tmp_path)
     for results, expected in (
         (a_file, f"invalid --results '{a_file}': a file, expected a directory"),
         (a_file / "results", f"invalid --results '{a_file}/results': '{a_file}' is a file"),
@@ -91,7 +76,7 @@ def test_report_checks_out_before_reading_results(tmp_path, monkeypatch, capsys)
     monkeypatch.setattr(pb_bench.report, "collect", _no_work)
     a_file = tmp_path / "a-file"
     a_file.write_text("")
-    unwritable = _unwritable_directory(tmp_path)
+    unwritable = unwritable_directory(tmp_path)
     for out, expected in (
         (a_file, f"invalid --out '{a_file}': a file, expected a directory"),
         (a_file / "report", f"'{a_file}' is a file, expected a directory"),

@@ -3,10 +3,10 @@
 import json
 import os
 import stat
-from pathlib import Path
 
 import numpy as np
 import pytest
+from path_helpers import unwritable_directory
 
 from pb_core.checks import check_choice, check_number, check_positive_int, check_seed
 from pb_core.files import (
@@ -143,21 +143,6 @@ def test_an_atomic_write_never_changes_the_umask(tmp_path, monkeypatch):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["plain.json", "result.json"]
 
 
-def _unwritable_directory(tmp_path):
-    """A directory no file can be created in: a read-only one, or, for root (whom the
-    permission bits do not stop), /proc, where nobody creates files."""
-    folder = tmp_path / "read-only"
-    folder.mkdir()
-    folder.chmod(0o555)
-    for candidate in (folder, Path("/proc")):
-        try:
-            (candidate / "probe").touch()
-        except OSError:
-            return candidate
-        (candidate / "probe").unlink()
-    pytest.skip("no directory here refuses a new file")
-
-
 def test_an_output_path_is_checked_without_creating_anything(tmp_path):
     existing = tmp_path / "model.json"
     existing.write_text("kept")
@@ -165,7 +150,7 @@ def test_an_output_path_is_checked_without_creating_anything(tmp_path):
         tmp_path / "new" / "model.json")
     assert check_output_path(existing, overwrite=True) == existing
     assert check_output_directory(tmp_path / "a" / "b", name="--results") == tmp_path / "a" / "b"
-    unwritable = _unwritable_directory(tmp_path)
+    unwritable = unwritable_directory(tmp_path)
     for path, overwrite, message in (
         (existing, False, rf"^invalid --out '{existing}': the file exists \(pass --overwrite "
          r"to replace it\)$"),
