@@ -14,14 +14,24 @@ aggregates each row over its seeds (:mod:`pb_bench.aggregate`), judges the paper
   ``figures/policies.png`` when Figure 4's learner cells saved their policies, and
   ``figures/pacman.gif`` (:mod:`pb_bench.animation`) when Figure 7's did.
 
-The report owns those files: a figure without results has its old PNG removed, so the
-folder always matches the Markdown. The same results give the same bytes (no dates, no
-absolute paths, sorted files, seeded intervals, deterministic PNGs).
+The report owns those files, ``LEADERBOARD.md`` and the whole ``figures/`` folder, and
+nothing else in ``out`` (for the paper profile, ``leaderboard/``, which also holds
+``results/``): a figure without results has no PNG, so the folder always matches the
+Markdown. A report is all or nothing: it is drawn into a hidden folder
+``out/.report-*.tmp`` and swapped in once complete (the old ``figures/`` renamed
+aside, the new one renamed into place, then ``LEADERBOARD.md`` replaced, each an atomic
+rename), so a report that fails leaves the old one as it was. A reader may find no
+``figures/`` for the instant between two renames; a killed report may leave its hidden
+folder, which is safe to delete. The README's block is rewritten after the swap. The
+same results give the same bytes (no dates, no absolute paths, sorted files, seeded
+intervals, deterministic PNGs).
 """
 
 from __future__ import annotations
 
 import os
+import shutil
+import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -53,12 +63,14 @@ from pb_bench.figures import (
 )
 from pb_bench.report_data import FIGURES, FORMAT_VERSION, Results, load_results
 from pb_bench.results import collect, result_path
-from pb_core.files import write_atomically
+from pb_core.files import check_output_directory, check_output_path, write_atomically
 
 LEADERBOARD_NAME = "LEADERBOARD.md"
 FIGURES_DIR = "figures"
 POLICIES_NAME = "policies.png"
 PACMAN_NAME = "pacman.gif"
+STAGING_PREFIX = ".report-"
+"""The hidden folder in ``out`` where a report is drawn before it is swapped in."""
 
 
 @dataclass(frozen=True)
@@ -88,7 +100,14 @@ def write_report(
     of another profile is never mixed in; the report then says how many cells are done.
     With ``readme``, its leaderboard block is rewritten too (:func:`update_readme`).
     ``progress`` is called with one line as each stage starts (``pb-bench report`` prints
-    them)."""
+    them).
+
+    ``out_dir`` (and ``readme``) are checked before any result is read
+    (:func:`pb_core.files.check_output_directory`); an existing ``out_dir`` keeps every
+    file but the report's own, which are replaced."""
+    out = check_output_directory(out_dir, name="--out")
+    if readme is not None:
+        check_output_path(readme, overwrite=True, name="README")
     say = progress or (lambda line: None)
     say(f"reading the result files in {results_dir}")
     coverage = None
@@ -104,47 +123,68 @@ def write_report(
             f"{len(collection.ignored)} other result files in the directory belong to no "
             "current cell (a changed configuration's) and are not read.\n"
         )
-    out = Path(out_dir)
     say(f"aggregating the {len(results.cells)} result files' rows over their seeds")
     rows = row_table(results, resamples, seed)
     say("judging the paper's claims")
     verdicts = evaluate_claims(rows, results, resamples, seed)
     styles = Styles(rows)
-    figures_dir = out / FIGURES_DIR
-    drawn = [figure for figure in FIGURES if (rows["figure"] == figure).any()]
-    written = []
-    for figure in FIGURES:
-        path = figures_dir / f"{figure}.png"
-        figure_rows = rows[rows["figure"] == figure]
-        if figure_rows.empty:
-            path.unlink(missing_ok=True)
-            continue
-        say(f"drawing {path} ({drawn.index(figure) + 1} of {len(drawn)} figures)")
-        learning_figure(figure, figure_rows, results, styles, path, resamples, seed)
-        written.append(path)
-    choices = policy_choices(rows, results)
-    policies = figures_dir / POLICIES_NAME
-    if choices:
-        say(f"drawing {policies}")
-        policies_figure(choices, results, policies)
-        written.append(policies)
-    else:
-        policies.unlink(missing_ok=True)
-    pacman = figures_dir / PACMAN_NAME
-    say(f"drawing {pacman} if Figure 7 kept a policy")
-    pacman_caption = pacman_gif(results, pacman)
-    if pacman_caption is not None:
-        written.append(pacman)
-    markdown = out / LEADERBOARD_NAME
-    say(f"writing {markdown}")
-    relative = Path(os.path.relpath(Path(results_dir).resolve(), out.resolve())).as_posix()
-    text = leaderboard_markdown(
-        results, rows, verdicts, relative, bool(choices), resamples, seed, coverage,
-        pacman_caption,
-    )
-    write_atomically(markdown, lambda stream: stream.write(text.encode("utf-8")))
+    out.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(dir=out, prefix=STAGING_PREFIX, suffix=".tmp"))
+    try:
+        figures_dir = staging / FIGURES_DIR
+        figures_dir.mkdir()  # a plain mkdir's mode: the folder is renamed into place
+        drawn = [figure for figure in FIGURES if (rows["figure"] == figure).any()]
+        names = []
+        for figure in drawn:
+            name = f"{figure}.png"
+            say(f"drawing {out / FIGURES_DIR / name} ({drawn.index(figure) + 1} of "
+                f"{len(drawn)} figures)")
+            learning_figure(figure, rows[rows["figure"] == figure], results, styles,
+                            figures_dir / name, resamples, seed)
+            names.append(name)
+        choices = policy_choices(rows, results)
+        if choices:
+            say(f"drawing {out / FIGURES_DIR / POLICIES_NAME}")
+            policies_figure(choices, results, figures_dir / POLICIES_NAME)
+            names.append(POLICIES_NAME)
+        say(f"drawing {out / FIGURES_DIR / PACMAN_NAME} if Figure 7 kept a policy")
+        pacman_caption = pacman_gif(results, figures_dir / PACMAN_NAME)
+        if pacman_caption is not None:
+            names.append(PACMAN_NAME)
+        say(f"writing {out / LEADERBOARD_NAME}")
+        relative = Path(os.path.relpath(Path(results_dir).resolve(), out.resolve())).as_posix()
+        text = leaderboard_markdown(
+            results, rows, verdicts, relative, bool(choices), resamples, seed, coverage,
+            pacman_caption,
+        )
+        write_atomically(staging / LEADERBOARD_NAME,
+                         lambda stream: stream.write(text.encode("utf-8")))
+        _swap_in(staging, out)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
     updated = readme is not None and update_readme(readme, out, rows)
-    return Report(markdown, tuple(written), len(results.cells), Path(readme) if updated else None)
+    return Report(out / LEADERBOARD_NAME, tuple(out / FIGURES_DIR / name for name in names),
+                  len(results.cells), Path(readme) if updated else None)
+
+
+def _swap_in(staging: Path, out: Path) -> None:
+    """Move the report drawn in ``staging`` over the one in ``out``: the old ``figures/``
+    is renamed into ``staging`` (which is then deleted), the new one renamed into place,
+    then ``LEADERBOARD.md`` replaced; if a rename fails, the old folder is put back."""
+    figures, replaced = out / FIGURES_DIR, staging / "replaced"
+    if figures.exists():
+        os.rename(figures, replaced)
+    try:
+        os.rename(staging / FIGURES_DIR, figures)
+        try:
+            os.replace(staging / LEADERBOARD_NAME, out / LEADERBOARD_NAME)
+        except BaseException:
+            os.rename(figures, staging / FIGURES_DIR)
+            raise
+    except BaseException:
+        if replaced.exists():
+            os.rename(replaced, figures)
+        raise
 
 
 README_START = "<!-- leaderboard: the block up to its end marker is written by pb-bench report -->"
