@@ -262,15 +262,29 @@ class Learner(ABC):
         return self.family.sample(preferences, rng)[0]
 
     def _checked(self, observations: Any) -> np.ndarray:
-        """A batch of observations of the trained-on shape as float64, or the one-line error."""
+        """A batch of finite observations of the trained-on shape as float64, or the
+        one-line error (a NaN or an infinity would fall through the trees' splits and the
+        grids' cells to some action, as if it were a state)."""
         shape = self._trained(self.observation_shape)
-        array = np.asarray(observations, dtype=np.float64)
+        expected = ", ".join(["n", *map(str, shape)])
+        try:
+            array = np.asarray(observations, dtype=np.float64)
+        except (TypeError, ValueError):
+            shown = repr(observations)
+            shown = shown if len(shown) <= 60 else f"{shown[:57]}..."
+            raise ValueError(
+                f"invalid observations {shown}: expected an array of numbers of shape "
+                f"({expected})"
+            ) from None
         if array.shape[1:] != shape or array.ndim != len(shape) + 1:
-            expected = ", ".join(["n", *map(str, shape)])
             raise ValueError(
                 f"invalid observations of shape {array.shape}: expected ({expected}), a batch "
                 "of the observations the learner was trained on"
             )
+        if not np.isfinite(array).all():
+            not_finite = ~np.isfinite(array)
+            row, value = int(np.argwhere(not_finite)[0][0]), array[not_finite][0]
+            raise ValueError(f"invalid observation {value} in row {row}: expected finite numbers")
         return array
 
     # ----- persistence -------------------------------------------------------------
