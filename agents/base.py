@@ -37,6 +37,7 @@ import numpy as np
 
 from agents.episodes import make_vector_env, run_episodes
 from agents.policies import DiscreteFamily, PolicyFamily
+from agents.spaces import check_box_observations
 from pb_core.checks import check_positive_int, check_seed
 from pb_core.files import write_json_atomically
 from pb_core.trajectory import Trajectory
@@ -209,9 +210,10 @@ class Learner(ABC):
         return history
 
     def _check_env(self, env: Any) -> None:
-        """Raise the one-line error if the settings do not fit ``env``, before ``learn``
-        changes anything (nothing to check by default)."""
-        return None
+        """Raise the one-line error if ``env``'s spaces or the settings do not fit it,
+        before ``learn`` builds or samples anything (:mod:`agents.spaces`). Every learner
+        reads its observations as a ``Box``; a subclass extends this with its own spaces."""
+        check_box_observations(env.single_observation_space, self.name)
 
     @abstractmethod
     def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:

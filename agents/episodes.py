@@ -11,11 +11,12 @@ is not biased towards short episodes, which would finish first. The trajectories
 back in episode order.
 
 Finished rows. A vector env in Gymnasium's DISABLED autoreset mode (what
-:func:`make_vector_env` builds; ``pb_envs``'s native envs then freeze a finished row:
-no simulation, no new observation, no random draw) has a finished row restarted by
-``reset(options={"reset_mask": ...})`` when it has another episode to run, and left
-frozen otherwise. A NEXT_STEP env (any other native or user vector env) resets a
-finished row on the next step by itself: that step is not part of any episode.
+:func:`make_vector_env` builds for ``pb_envs``'s ids; their native envs then freeze a
+finished row: no simulation, no new observation, no random draw) has a finished row
+restarted by ``reset(options={"reset_mask": ...})`` when it has another episode to run,
+and left frozen otherwise. A NEXT_STEP env (what :func:`make_vector_env` builds for
+other ids, or a user's vector env) resets a finished row on the next step by itself:
+that step is not part of any episode.
 
 Scoring. Every trajectory records ``terminated``, ``truncated`` and ``goal_reached``
 separately; whether a termination reached the goal is the env's declared
@@ -25,6 +26,7 @@ separately; whether a termination reached the goal is the env's declared
 from __future__ import annotations
 
 import importlib
+import inspect
 from collections.abc import Callable
 
 import gymnasium as gym
@@ -46,14 +48,18 @@ controller that reads the env's state (Ms. Pac-Man's) needs them."""
 
 
 def make_vector_env(env: str | gym.vector.VectorEnv, num_envs: int) -> gym.vector.VectorEnv:
-    """The env a learner runs on: a registered id becomes a DISABLED-autoreset vector env.
+    """The env a learner runs on: a registered id becomes a vector env of ``num_envs`` rows.
 
     ``"module:id"`` (Gymnasium's form, e.g. ``"pb_envs:CorridorWorld-PB-v0"``) imports the
     module first, which registers its ids.
 
-    An id with a ``vector_entry_point`` gets its native vector env, which must accept the
-    ``autoreset_mode`` keyword (every ``pb_envs`` env does); any other id gets Gymnasium's
-    ``SyncVectorEnv``. A ``VectorEnv`` is used as it is.
+    An id whose native vector env (``vector_entry_point``) takes the ``autoreset_mode``
+    keyword, as every ``pb_envs`` env does, gets it in DISABLED mode. Any other id (such
+    as Gymnasium's CartPole-v1, whose native vector env takes no such keyword) gets
+    Gymnasium's ``SyncVectorEnv`` of its single env in NEXT_STEP mode: Gymnasium's
+    DISABLED ``SyncVectorEnv`` refuses a step of a finished row, and a lockstep run keeps
+    stepping the rows whose episodes are over (module docstring). A ``VectorEnv`` is used
+    as it is.
     """
     if isinstance(env, gym.vector.VectorEnv):
         return env
@@ -69,15 +75,25 @@ def make_vector_env(env: str | gym.vector.VectorEnv, num_envs: int) -> gym.vecto
             f"unknown env id {env!r}: expected a registered id (import pb_envs first, or "
             f"pass 'pb_envs:{env}'); PolicyBoost Bench ids registered: {known}"
         )
-    if gym.spec(env).vector_entry_point is not None:
+    if _native_takes_autoreset_mode(gym.spec(env)):
         return gym.make_vec(
             env, num_envs=num_envs, vectorization_mode="vector_entry_point",
             autoreset_mode=AutoresetMode.DISABLED,
         )
     return gym.make_vec(
         env, num_envs=num_envs, vectorization_mode="sync",
-        vector_kwargs={"autoreset_mode": AutoresetMode.DISABLED},
+        vector_kwargs={"autoreset_mode": AutoresetMode.NEXT_STEP},
     )
+
+
+def _native_takes_autoreset_mode(spec: gym.envs.registration.EnvSpec) -> bool:
+    """Whether the id has a native vector env whose constructor takes ``autoreset_mode``."""
+    creator = spec.vector_entry_point
+    if creator is None:
+        return False
+    if isinstance(creator, str):
+        creator = gym.envs.registration.load_env_creator(creator)
+    return "autoreset_mode" in inspect.signature(creator).parameters
 
 
 def env_horizon(env: gym.vector.VectorEnv) -> int:

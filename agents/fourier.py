@@ -29,6 +29,18 @@ MAX_FEATURES = 1_000_000
 dimensions is 531,441; order 3 on Ms. Pac-Man's 25 would be 4^25 ≈ 1.1e15)."""
 
 
+def basis_size(order: int, dimension: int) -> int:
+    """The number of features, (order + 1)^dimension, or the one-line error past
+    :data:`MAX_FEATURES` (checked before anything is built)."""
+    n_features = (order + 1) ** dimension  # a Python int: no overflow
+    if n_features > MAX_FEATURES:
+        raise ValueError(
+            f"invalid Fourier basis: order {order} over {dimension} dimensions makes "
+            f"{n_features:.3g} features, expected at most {MAX_FEATURES:,}"
+        )
+    return n_features
+
+
 class FourierBasis:
     """cos(π c·s) for every c in {0..order}^d, on states scaled by ``low`` and ``high``."""
 
@@ -47,12 +59,7 @@ class FourierBasis:
         if not (self.high > self.low).all():
             raise ValueError(f"invalid bounds [{self.low}, {self.high}]: expected high > low")
         self.dimension = len(self.low)
-        n_features = (self.order + 1) ** self.dimension  # a Python int: no overflow
-        if n_features > MAX_FEATURES:
-            raise ValueError(
-                f"invalid Fourier basis: order {self.order} over {self.dimension} dimensions "
-                f"makes {n_features:.3g} features, expected at most {MAX_FEATURES:,}"
-            )
+        basis_size(self.order, self.dimension)
         self.coefficients = np.array(
             list(itertools.product(range(self.order + 1), repeat=self.dimension)),
             dtype=np.float64,

@@ -53,8 +53,10 @@ from typing import Any, ClassVar
 import numpy as np
 
 from agents.base import BatchLearner
+from agents.fourier import basis_size
 from agents.linear_q import LinearQ, LinearQPolicy
 from agents.policies import EpsilonGreedyFamily
+from agents.spaces import check_box_observations, is_discrete_from_zero
 from pb_core.checks import check_number, check_positive_int
 from pb_core.trajectory import Trajectory
 
@@ -201,17 +203,30 @@ class LSPI(LinearQPolicy, BatchLearner):
 
     # ----- learning ----------------------------------------------------------------
 
+    def _check_env(self, env: Any) -> None:
+        """A Fourier basis's one-dimensional bounded Box of observations, ``Discrete(n)``
+        actions from 0, and an LSTDQ system of at most :data:`MAX_SYSTEM_SIZE`."""
+        super()._check_env(env)
+        space, action_space = env.single_observation_space, env.single_action_space
+        check_box_observations(space, self.name, "its Fourier basis")
+        if not is_discrete_from_zero(action_space):
+            raise ValueError(
+                f"invalid env action space {action_space} for {self.name}: expected "
+                "Discrete(n) from 0"
+            )
+        n_features, n_actions = basis_size(self.order, len(space.low)), int(action_space.n)
+        size = n_features * n_actions
+        if size > MAX_SYSTEM_SIZE:
+            raise ValueError(
+                f"invalid env for LSPI: {n_features} features × {n_actions} actions make an "
+                f"LSTDQ system of size {size:,} ({8 * size**2 / 2**30:.1f} GiB), expected at "
+                f"most {MAX_SYSTEM_SIZE:,}"
+            )
+
     def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:
         self.q = LinearQ.for_spaces(
             env.single_observation_space, env.single_action_space, self.order
         )
-        size = self.q.basis.n_features * self.q.n_actions
-        if size > MAX_SYSTEM_SIZE:
-            raise ValueError(
-                f"invalid env for LSPI: {self.q.basis.n_features} features × {self.q.n_actions} "
-                f"actions make an LSTDQ system of size {size:,} ({8 * size**2 / 2**30:.1f} GiB), "
-                f"expected at most {MAX_SYSTEM_SIZE:,}"
-            )
         self.policy_iterations = []
         self._samples = _SampleSet(self.max_samples)
 

@@ -51,10 +51,10 @@ import time
 from typing import Any, ClassVar
 
 import numpy as np
-from gymnasium import spaces
 
 from agents.base import BatchLearner
 from agents.policies import GaussianFamily, GibbsFamily, is_bounded_vector_box, softmax
+from agents.spaces import check_box_observations, is_discrete_from_zero
 from pb_core.checks import check_number, check_positive_int
 from pb_core.trajectory import Trajectory
 
@@ -178,6 +178,32 @@ class Reinforce(BatchLearner):
 
     # ----- learning ----------------------------------------------------------------
 
+    def _check_env(self, env: Any) -> None:
+        """Linear Gaussian REINFORCE takes a Box of observations (any shape, flattened)
+        and a bounded one-dimensional Box of actions; tabular REINFORCE takes
+        ``Discrete(n)`` actions from 0 and a grid's one-dimensional, bounded Box of
+        observations of at most :data:`MAX_TABLE_ENTRIES` cells × actions."""
+        super()._check_env(env)
+        action_space = env.single_action_space
+        if is_bounded_vector_box(action_space):
+            return
+        if not is_discrete_from_zero(action_space):
+            raise ValueError(
+                f"invalid env action space {action_space} for {self.name}: expected "
+                "Discrete(n) from 0 (tabular REINFORCE) or a bounded one-dimensional Box "
+                "(linear Gaussian REINFORCE)"
+            )
+        space = env.single_observation_space
+        check_box_observations(space, self.name, "its grid")
+        n_actions = int(action_space.n)
+        entries = self.bins ** len(space.low) * n_actions
+        if entries > MAX_TABLE_ENTRIES:
+            raise ValueError(
+                f"invalid env for tabular REINFORCE: {self.bins} bins over "
+                f"{len(space.low)} observation dimensions and {n_actions} actions "
+                f"make {entries:.3g} table entries, expected at most {MAX_TABLE_ENTRIES:,}"
+            )
+
     def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:
         action_space = env.single_action_space
         if is_bounded_vector_box(action_space):
@@ -186,24 +212,9 @@ class Reinforce(BatchLearner):
                 (action_space.shape[0], int(np.prod(env.single_observation_space.shape)) + 1)
             )
             return
-        if not isinstance(action_space, spaces.Discrete):
-            raise ValueError(
-                f"invalid env action space {action_space}: expected Discrete(n) (tabular "
-                "REINFORCE) or a bounded one-dimensional Box (linear Gaussian REINFORCE)"
-            )
         space = env.single_observation_space
-        if not isinstance(space, spaces.Box):
-            raise ValueError(f"invalid env observation space {space}: a grid needs a Box")
-        n_actions = int(env.single_action_space.n)
-        entries = self.bins ** int(np.prod(space.shape)) * n_actions
-        if entries > MAX_TABLE_ENTRIES:
-            raise ValueError(
-                f"invalid env for tabular REINFORCE: {self.bins} bins over "
-                f"{int(np.prod(space.shape))} observation dimensions and {n_actions} actions "
-                f"make {entries:.3g} table entries, expected at most {MAX_TABLE_ENTRIES:,}"
-            )
         self.grid = Grid(space.low, space.high, self.bins)
-        self.preferences = np.zeros((self.grid.n_cells, n_actions))
+        self.preferences = np.zeros((self.grid.n_cells, int(action_space.n)))
 
     def _linear_policy(self, low: np.ndarray, high: np.ndarray) -> None:
         self.grid = None

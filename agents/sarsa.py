@@ -54,8 +54,10 @@ from gymnasium import spaces
 
 from agents.base import Learner
 from agents.episodes import env_horizon
+from agents.fourier import basis_size
 from agents.linear_q import LinearQ, LinearQPolicy
 from agents.policies import EpsilonGreedyFamily
+from agents.spaces import check_box_observations, is_discrete_from_zero
 from pb_core.checks import check_number, check_positive_int
 from pb_core.scoring import scoring_of
 from pb_core.trajectory import Trajectory
@@ -143,12 +145,22 @@ class SarsaLambda(LinearQPolicy, Learner):
         """One row: Sarsa(λ) runs its episodes one after another."""
         return 1
 
-    def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:
+    def _check_env(self, env: Any) -> None:
+        """A one-row env, a Fourier basis's one-dimensional bounded Box of observations
+        (of at most :data:`agents.fourier.MAX_FEATURES` features) and the actions Q is
+        over (:meth:`_choice_space`)."""
+        super()._check_env(env)
         if env.num_envs != 1:
             raise ValueError(
                 f"invalid env with {env.num_envs} rows: Sarsa(λ) runs its episodes one after "
                 "another on a one-row vector env"
             )
+        space = env.single_observation_space
+        check_box_observations(space, self.name, "its Fourier basis")
+        self._choice_space(env.single_action_space)
+        basis_size(self.order, len(space.low))
+
+    def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:
         self.q = LinearQ.for_spaces(
             env.single_observation_space, self._choice_space(env.single_action_space), self.order
         )
@@ -157,10 +169,14 @@ class SarsaLambda(LinearQPolicy, Learner):
     def _choice_space(self, action_space: Any) -> Any:
         """The discrete space Q is over: the env's, or the indices of ``action_set``."""
         if self.action_set is None:
-            if isinstance(action_space, spaces.Box):
+            if not is_discrete_from_zero(action_space):
+                hint = (
+                    " (pass action_set, a list of action vectors inside the box)"
+                    if isinstance(action_space, spaces.Box) else ""
+                )
                 raise ValueError(
-                    f"invalid env action space {action_space}: Sarsa(λ) chooses among "
-                    "discrete actions, pass action_set (a list of action vectors in the box)"
+                    f"invalid env action space {action_space} for {self.name}: expected "
+                    f"Discrete(n) from 0, or a Box with action_set{hint}"
                 )
             return action_space
         vectors = self._action_vectors

@@ -45,6 +45,7 @@ from gymnasium import spaces
 from agents.base import BatchLearner
 from agents.policies import GaussianFamily, GibbsFamily, PolicyFamily, is_bounded_vector_box
 from agents.potential import TreePotential, VectorTreePotential, action_feature_columns
+from agents.spaces import is_discrete_from_zero
 
 
 class TreePolicyLearner(BatchLearner):
@@ -111,21 +112,25 @@ class TreePolicyLearner(BatchLearner):
         self.family = GaussianFamily(self.width, low, high, self.epsilon)
 
     def _check_env(self, env: Any) -> None:
+        """A Box of observations (any shape: the trees read it flattened), and actions
+        ``Discrete(n)`` from 0 (with ``action_features`` that fit it) or a bounded
+        one-dimensional Box."""
+        super()._check_env(env)
         space = env.single_action_space
-        if isinstance(space, spaces.Discrete):
+        if is_discrete_from_zero(space):
             self._action_columns(env, int(space.n))
+        elif not is_bounded_vector_box(space):
+            raise ValueError(
+                f"invalid env action space {space} for {self.name}: expected Discrete(n) from 0 "
+                "or a bounded one-dimensional Box"
+            )
 
     def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:
         space = env.single_action_space
-        if isinstance(space, spaces.Discrete) and space.start == 0:
+        if isinstance(space, spaces.Discrete):
             self._discrete_policy(int(space.n), self._action_columns(env, int(space.n)))
-        elif is_bounded_vector_box(space):
-            self._continuous_policy(space.low.astype(np.float64), space.high.astype(np.float64))
         else:
-            raise ValueError(
-                f"invalid env action space {space}: expected Discrete(n) or a bounded "
-                "one-dimensional Box"
-            )
+            self._continuous_policy(space.low.astype(np.float64), space.high.astype(np.float64))
 
     def _sampling_family(self) -> PolicyFamily:
         """The family line 4 samples with: uniform in the box before the first tree under

@@ -1,17 +1,23 @@
 """Bad input to the learners, each refused in one line before anything changes: non-finite
-observations."""
+observations, env spaces a learner cannot represent. And Gymnasium's own envs, whose
+spaces fit, are learned."""
 
 from __future__ import annotations
 
 import re
 
+import gymnasium as gym
 import numpy as np
 import pytest
+from gymnasium import spaces
+from gymnasium.vector import AutoresetMode
 
 import agents
 import pb_envs  # noqa: F401  (registers the env ids)
+from agents.episodes import make_vector_env, run_episodes
 
 CORRIDOR = "CorridorWorld-PB-v0"
+HELICOPTER = "HelicopterHover-PB-v0"
 LEARNERS = ("policyboost", "nppg", "reinforce", "sarsa", "lspi")
 
 
@@ -65,3 +71,169 @@ def test_a_refused_observation_leaves_the_evaluation_stream_untouched():
         learner.act(np.array([[np.nan]]))
     probe = np.linspace(0, 10, 50)[:, None]
     assert np.array_equal(learner.act(probe), twin.act(probe))
+
+
+# ----- env spaces --------------------------------------------------------------------
+
+
+class SpacesEnv(gym.Env):
+    """An env of the given spaces that counts its resets: a learner that cannot represent
+    its spaces must say so before it resets (samples) anything."""
+
+    resets = 0
+
+    def __init__(self, observation_space: spaces.Space, action_space: spaces.Space):
+        self.observation_space = observation_space
+        self.action_space = action_space
+
+    def reset(self, *, seed=None, options=None):
+        type(self).resets += 1
+        super().reset(seed=seed)
+        return self.observation_space.sample(), {}
+
+    def step(self, action):
+        reward = float(self.np_random.normal())  # rewards that differ: labels, trees
+        return self.observation_space.sample(), reward, bool(self.np_random.random() < 0.3), \
+            False, {}
+
+
+def spaces_env(observation_space, action_space, rows):
+    return gym.vector.SyncVectorEnv(
+        [lambda: SpacesEnv(observation_space, action_space)] * rows
+    )
+
+
+BOX = spaces.Box(-1.0, 1.0, (2,))
+OBSERVATION_SPACES = {
+    "Dict": spaces.Dict({"position": BOX}),
+    "Tuple": spaces.Tuple((spaces.Discrete(3), spaces.Discrete(2))),
+    "Discrete": spaces.Discrete(16),
+    "MultiDiscrete": spaces.MultiDiscrete([3, 3]),
+    "MultiBinary": spaces.MultiBinary(4),
+}
+ACTION_SPACES = {
+    "MultiDiscrete": spaces.MultiDiscrete([2, 2]),
+    "Tuple": spaces.Tuple((spaces.Discrete(2), spaces.Discrete(2))),
+    "Dict": spaces.Dict({"move": spaces.Discrete(2)}),
+    "MultiBinary": spaces.MultiBinary(3),
+    "Discrete from 1": spaces.Discrete(3, start=1),
+    "unbounded Box": spaces.Box(-np.inf, np.inf, (4,)),
+    "matrix Box": spaces.Box(-1.0, 1.0, (2, 2)),
+}
+EXPECTED_ACTIONS = {
+    "policyboost": r"expected Discrete\(n\) from 0 or a bounded one-dimensional Box",
+    "nppg": r"expected Discrete\(n\) from 0 or a bounded one-dimensional Box",
+    "reinforce": r"expected Discrete\(n\) from 0 \(tabular REINFORCE\) or a bounded "
+                 r"one-dimensional Box \(linear Gaussian REINFORCE\)",
+    "sarsa": r"expected Discrete\(n\) from 0, or a Box with action_set",
+    "lspi": r"expected Discrete\(n\) from 0",
+}
+
+
+def refused(name, env, pattern):
+    """``learn`` on ``env`` raises one line matching ``pattern``, before any reset, and
+    leaves the learner untrained."""
+    SpacesEnv.resets = 0
+    learner = agents.make(name, n_trajectories=env.num_envs)
+    with pytest.raises(ValueError) as caught:
+        learner.learn(env, 1, seed=0)
+    assert re.fullmatch(pattern, one_line(caught)), str(caught.value)
+    assert SpacesEnv.resets == 0
+    assert learner.observation_shape is None
+    return str(caught.value)
+
+
+@pytest.mark.parametrize("name", LEARNERS)
+@pytest.mark.parametrize("kind", OBSERVATION_SPACES)
+def test_an_observation_space_that_is_not_a_box_is_refused(name, kind):
+    space = OBSERVATION_SPACES[kind]
+    env = spaces_env(space, spaces.Discrete(2), 1)
+    refused(name, env, rf"invalid env observation space {re.escape(str(space))} for {name}: "
+                       r"expected a Box \(an array of numbers\)")
+
+
+@pytest.mark.parametrize("name", LEARNERS)
+@pytest.mark.parametrize("kind", ACTION_SPACES)
+def test_an_action_space_the_learner_cannot_represent_is_refused(name, kind):
+    space = ACTION_SPACES[kind]
+    expected = EXPECTED_ACTIONS[name]
+    if name == "sarsa" and isinstance(space, spaces.Box):
+        expected += r" \(pass action_set, a list of action vectors inside the box\)"
+    env = spaces_env(BOX, space, 1)
+    refused(name, env, rf"invalid env action space {re.escape(str(space))} for {name}: {expected}")
+
+
+@pytest.mark.parametrize("name", ["reinforce", "sarsa", "lspi"])
+def test_an_image_or_an_unbounded_observation_is_refused_by_the_grid_and_fourier_learners(
+    name,
+):
+    image = spaces.Box(0, 255, (8, 8, 3), np.uint8)
+    what = "its grid" if name == "reinforce" else "its Fourier basis"
+    refused(name, spaces_env(image, spaces.Discrete(2), 1),
+            rf"invalid env observation space {re.escape(str(image))} for {name}: expected a "
+            rf"one-dimensional Box \({what} is over a vector of state variables\)")
+    cartpole = gym.make("CartPole-v1").observation_space
+    refused(name, make_vector_env("CartPole-v1", 1),
+            rf"invalid env observation space {re.escape(str(cartpole))} for {name}: expected "
+            rf"finite bounds, high > low \({what} spans them\)")
+
+
+gym.register(
+    "BadInput/Images-v0", entry_point=SpacesEnv, max_episode_steps=10,
+    kwargs={"observation_space": spaces.Box(0, 255, (4, 4, 3), np.uint8),
+            "action_space": spaces.Discrete(3)},
+)
+
+
+@pytest.mark.parametrize("name", ["policyboost", "nppg"])
+def test_the_tree_learners_take_an_image_observation(name):
+    learner = agents.make(name, n_trajectories=4)
+    learner.learn("BadInput/Images-v0", 2, seed=0)
+    assert learner.potential.n_trees >= 1
+    assert learner.observation_shape == (4, 4, 3)
+    images = np.random.default_rng(0).integers(0, 256, (5, 4, 4, 3))
+    assert set(learner.act(images).tolist()) <= {0, 1, 2}
+
+
+def test_gymnasiums_cartpole_runs_on_a_next_step_sync_vector_env_of_its_single_env():
+    env = make_vector_env("CartPole-v1", 3)
+    assert isinstance(env, gym.vector.SyncVectorEnv) and env.num_envs == 3
+    assert env.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
+    episodes = run_episodes(env, lambda o, rows: (np.zeros(len(o), dtype=np.int64), None, None),
+                            5, seed=0)
+    # Pushing left only: CartPole falls within a few dozen steps, every episode.
+    assert all(e.terminated and 5 <= e.length <= 60 for e in episodes)
+
+
+@pytest.mark.parametrize(
+    ("name", "env_id"),
+    [("policyboost", "CartPole-v1"), ("nppg", "CartPole-v1"),
+     ("reinforce", "MountainCar-v0"), ("sarsa", "MountainCar-v0"), ("lspi", "MountainCar-v0")],
+)
+def test_a_gymnasium_env_whose_spaces_fit_is_learned(name, env_id):
+    learner = agents.make(name, n_trajectories=1 if name == "sarsa" else 3)
+    history = learner.learn(env_id, 2, seed=0)
+    assert [r.iteration for r in history] == [1, 2]
+    assert history[0].metric == "return" and history[-1].env_steps > 0
+    observations = gym.make(env_id).observation_space.sample()[None].repeat(4, axis=0)
+    assert set(learner.act(observations).tolist()) <= set(range(gym.make(env_id).action_space.n))
+
+
+@pytest.mark.parametrize("name", ["policyboost", "nppg", "reinforce", "sarsa"])
+def test_a_gymnasium_env_with_bounded_box_actions_is_learned(name):
+    params = {"n_trajectories": 2}
+    if name == "sarsa":
+        params = {"n_trajectories": 1, "order": 1, "action_set": [[-2.0], [0.0], [2.0]]}
+    learner = agents.make(name, **params)
+    history = learner.learn("Pendulum-v1", 1, seed=0)
+    assert history[0].env_steps == params["n_trajectories"] * 200  # Pendulum's time limit
+    actions = learner.act(np.zeros((3, 3)))
+    assert actions.shape == (3, 1) and np.all(np.abs(actions) <= 2.0)
+
+
+@pytest.mark.slow
+def test_policyboost_balances_cartpole_longer_within_a_few_iterations():
+    history = agents.make("policyboost").learn("CartPole-v1", 8, seed=0)
+    # Random play keeps the pole up about 22 steps; eight iterations more than double that.
+    assert history[0].mean_steps < 30
+    assert history[-1].mean_steps > 2 * history[0].mean_steps

@@ -191,7 +191,7 @@ def test_a_box_the_learners_cannot_cover_is_refused():
     env.single_action_space = spaces.Box(-np.inf, np.inf, (4,))
     for learner in (PolicyBoost(n_trajectories=2), Reinforce(n_trajectories=2)):
         with pytest.raises(ValueError, match="bounded one-dimensional Box"):
-            learner._start(env, [np.random.default_rng(0)] * 2)
+            learner.learn(env, 1, seed=0)
 
 
 @pytest.mark.slow
