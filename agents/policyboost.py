@@ -107,11 +107,14 @@ uniform in the box, as the authors' code drew them before the first tree
 
 Trajectories given as ``demonstrations`` enter Pool_best at initialisation and leave it
 only when strictly beaten. They are data, not hyperparameters: :meth:`save` does not
-store them. In the ranking objective each step's p_t is the probability the sampler
-stored; a demonstration was not sampled by the learner, and a person's recorded
-probability is 1, which would zero its labels (the factor p_t(1 - p_t)), so a
-demonstration's p_t is π(a_t|s_t) under the current policy, what the authors' greedy
-sampler would store for that action now. Eq. 6 reads no stored probability.
+store them. They must be episodes of the env learned on (its observation shape, its
+actions, its horizon and scoring), which ``learn`` checks before it samples anything
+(:func:`agents.spaces.check_demonstrations`). In the ranking objective each step's p_t
+is the probability the sampler stored; a demonstration was not sampled by the learner,
+and a person's recorded probability is 1, which would zero its labels (the factor
+p_t(1 - p_t)), so a demonstration's p_t is π(a_t|s_t) under the current policy, what
+the authors' greedy sampler would store for that action now. Eq. 6 reads no stored
+probability.
 """
 
 from __future__ import annotations
@@ -125,6 +128,7 @@ import numpy as np
 from agents.policies import SAMPLINGS, GibbsFamily, softmax
 from agents.pools import BestPool, ReservoirPool
 from agents.potential import TreePotential, VectorTreePotential
+from agents.spaces import check_demonstrations
 from agents.tree_policy import TreePolicyLearner, check_action_features
 from pb_core.checks import check_choice, check_number, check_positive_int
 from pb_core.trajectory import Trajectory
@@ -313,6 +317,12 @@ class PolicyBoost(TreePolicyLearner):
         self._uniform: ReservoirPool | None = None
 
     # ----- Algorithm 1 -------------------------------------------------------------
+
+    def _check_env(self, env: Any) -> None:
+        """The spaces (:class:`~agents.tree_policy.TreePolicyLearner`), then the
+        demonstrations: episodes of this env (:func:`agents.spaces.check_demonstrations`)."""
+        super()._check_env(env)
+        check_demonstrations(self.demonstrations, env)
 
     def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:
         tree_rng, pool_rng = rngs

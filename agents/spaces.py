@@ -1,4 +1,5 @@
-"""What a learner takes from an env: the spaces its representation covers.
+"""What a learner takes from an env: the spaces its representation covers, and
+demonstrations that are episodes of the env.
 
 Every learner reads observations as a ``Box`` (an array of numbers, any shape: the tree
 learners and the linear Gaussian REINFORCE flatten it); a grid (tabular REINFORCE) or a
@@ -12,8 +13,14 @@ line naming it and what the learner expected (:meth:`agents.base.Learner._check_
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from gymnasium import spaces
+
+from agents.episodes import env_horizon
+from pb_core.scoring import scoring_of
+from pb_core.trajectory import Trajectory
 
 
 def check_box_observations(
@@ -39,3 +46,79 @@ def check_box_observations(
 def is_discrete_from_zero(space: spaces.Space) -> bool:
     """Whether ``space`` is ``Discrete(n)`` with actions 0..n-1, what a learner indexes."""
     return isinstance(space, spaces.Discrete) and int(space.start) == 0
+
+
+def check_demonstrations(demonstrations: list[Trajectory], env: Any) -> None:
+    """The one-line error unless every demonstration is an episode of ``env``'s kind:
+    states of its observation shape, finite; actions of its action space; one reward
+    and one stored probability per action; its horizon and its scoring (so that R(τ)
+    compares with the sampled trajectories')."""
+    observation_space, action_space = env.single_observation_space, env.single_action_space
+    horizon, scoring = env_horizon(env), scoring_of(env)
+    for index, demonstration in enumerate(demonstrations):
+        where = f"invalid demonstrations[{index}]:"
+        length = demonstration.length
+        if length == 0:
+            raise ValueError(f"{where} an episode of 0 steps: expected at least 1")
+        states = np.asarray(demonstration.states)
+        shape = (length, *observation_space.shape)
+        if states.shape != shape:
+            raise ValueError(
+                f"{where} states of shape {states.shape}: expected {shape}, observations of "
+                f"the env's {observation_space}"
+            )
+        _check_finite(where, "state", states)
+        _check_actions(where, np.asarray(demonstration.actions), length, action_space)
+        for name in ("rewards", "behaviour_probs"):
+            values = np.asarray(getattr(demonstration, name))
+            if values.shape != (length,):
+                raise ValueError(
+                    f"{where} {name} of shape {values.shape}: expected ({length},), one per "
+                    "action"
+                )
+        _check_finite(where, "reward", demonstration.rewards)
+        if demonstration.horizon != horizon:
+            raise ValueError(
+                f"{where} horizon {demonstration.horizon!r}: expected {horizon}, the env's"
+            )
+        if demonstration.scoring != scoring:
+            raise ValueError(
+                f"{where} scored by {demonstration.scoring}: expected the env's {scoring}"
+            )
+
+
+def _check_finite(where: str, name: str, values: np.ndarray) -> None:
+    values = np.asarray(values, dtype=np.float64)
+    finite = np.isfinite(values)
+    if not finite.all():
+        step = int(np.argwhere(~finite)[0][0])
+        bad = values[~finite][0]
+        raise ValueError(f"{where} {name} {bad} at step {step}: expected finite numbers")
+
+
+def _check_actions(
+    where: str, actions: np.ndarray, length: int, space: spaces.Space
+) -> None:
+    """Actions of a Discrete or a Box space (the learner has checked the space)."""
+    shape = (length, *space.shape)
+    if actions.shape != shape:
+        raise ValueError(
+            f"{where} actions of shape {actions.shape}: expected {shape}, actions of the "
+            f"env's {space}"
+        )
+    integers = isinstance(space, spaces.Discrete)
+    if actions.dtype.kind not in ("iu" if integers else "iuf"):
+        raise ValueError(
+            f"{where} actions of dtype {actions.dtype}: expected "
+            f"{'integers' if integers else 'numbers'}, actions of the env's {space}"
+        )
+    if integers:
+        outside = (actions < space.start) | (actions >= space.start + space.n)
+    else:
+        inside = np.isfinite(actions) & (actions >= space.low) & (actions <= space.high)
+        outside = ~inside.reshape(length, -1).all(axis=1)
+    if outside.any():
+        step = int(np.flatnonzero(outside)[0])
+        raise ValueError(
+            f"{where} action {actions[step].tolist()} at step {step} is not in the env's {space}"
+        )

@@ -1,6 +1,6 @@
 """Bad input to the learners, each refused in one line before anything changes: non-finite
-observations, env spaces a learner cannot represent. And Gymnasium's own envs, whose
-spaces fit, are learned."""
+observations, env spaces a learner cannot represent, demonstrations of another env, and
+edited learner files. And Gymnasium's own envs, whose spaces fit, are learned."""
 
 from __future__ import annotations
 
@@ -15,6 +15,8 @@ from gymnasium.vector import AutoresetMode
 import agents
 import pb_envs  # noqa: F401  (registers the env ids)
 from agents.episodes import make_vector_env, run_episodes
+from pb_core.scoring import RETURN
+from pb_core.trajectory import Trajectory
 
 CORRIDOR = "CorridorWorld-PB-v0"
 HELICOPTER = "HelicopterHover-PB-v0"
@@ -237,3 +239,108 @@ def test_policyboost_balances_cartpole_longer_within_a_few_iterations():
     # Random play keeps the pole up about 22 steps; eight iterations more than double that.
     assert history[0].mean_steps < 30
     assert history[-1].mean_steps > 2 * history[0].mean_steps
+
+
+# ----- demonstrations ----------------------------------------------------------------
+
+
+class CountingResets(gym.vector.VectorWrapper):
+    """A vector env that counts its resets."""
+
+    def __init__(self, env):
+        super().__init__(env)
+        self.resets = 0
+
+    def reset(self, **kwargs):
+        self.resets += 1
+        return super().reset(**kwargs)
+
+
+@pytest.fixture(scope="module")
+def corridor_demonstrations():
+    env = make_vector_env(CORRIDOR, 2)
+    return run_episodes(
+        env, lambda o, rows: (np.zeros(len(o), dtype=np.int64), None, None), 2, seed=0
+    )
+
+
+def edited(trajectory: Trajectory, **fields) -> Trajectory:
+    values = {name: getattr(trajectory, name) for name in trajectory.__dataclass_fields__}
+    return Trajectory(**{**values, **fields})
+
+
+def demonstrations_refused(demonstrations, env_id, pattern):
+    env = CountingResets(make_vector_env(env_id, 2))
+    learner = agents.make("policyboost", n_trajectories=2, demonstrations=demonstrations)
+    with pytest.raises(ValueError) as caught:
+        learner.learn(env, 1, seed=0)
+    assert re.fullmatch(pattern, one_line(caught)), str(caught.value)
+    assert env.resets == 0 and learner.observation_shape is None
+
+
+def test_corridor_demonstrations_are_refused_by_a_mountain_car_learner(
+    corridor_demonstrations,
+):
+    length = corridor_demonstrations[0].length
+    demonstrations_refused(
+        corridor_demonstrations, "MountainCar-PB-v0",
+        rf"invalid demonstrations\[0\]: states of shape \({length}, 1\): expected "
+        rf"\({length}, 2\), observations of the env's Box\(\[-1.2  -0.07\], \[0.6  0.07\], "
+        r"\(2,\), float64\)",
+    )
+
+
+@pytest.mark.parametrize(
+    ("change", "pattern"),
+    [
+        (lambda t: {"actions": np.where(np.arange(t.length) == 3, 2, t.actions)},
+         r"invalid demonstrations\[1\]: action 2 at step 3 is not in the env's Discrete\(2\)"),
+        (lambda t: {"actions": t.actions.astype(np.float64) + 0.5},
+         r"invalid demonstrations\[1\]: actions of dtype float64: expected integers, "
+         r"actions of the env's Discrete\(2\)"),
+        (lambda t: {"actions": t.actions[:, None]},
+         r"invalid demonstrations\[1\]: actions of shape \(\d+, 1\): expected \(\d+,\), "
+         r"actions of the env's Discrete\(2\)"),
+        (lambda t: {"states": np.where(np.arange(t.length)[:, None] == 2, np.nan, t.states)},
+         r"invalid demonstrations\[1\]: state nan at step 2: expected finite numbers"),
+        (lambda t: {"rewards": np.where(np.arange(t.length) == 4, np.inf, t.rewards)},
+         r"invalid demonstrations\[1\]: reward inf at step 4: expected finite numbers"),
+        (lambda t: {"rewards": t.rewards[:-1]},
+         r"invalid demonstrations\[1\]: rewards of shape \(\d+,\): expected \(\d+,\), one "
+         r"per action"),
+        (lambda t: {"behaviour_probs": t.behaviour_probs[:-1]},
+         r"invalid demonstrations\[1\]: behaviour_probs of shape \(\d+,\): expected \(\d+,\), "
+         r"one per action"),
+        (lambda t: {"horizon": 50},
+         r"invalid demonstrations\[1\]: horizon 50: expected 200, the env's"),
+        (lambda t: {"scoring": RETURN},
+         r"invalid demonstrations\[1\]: scored by EpisodeScoring\(metric='return', "
+         r"goal='none'\): expected the env's EpisodeScoring\(metric='steps_to_goal', "
+         r"goal='terminated'\)"),
+        (lambda t: {"actions": t.actions[:0], "states": t.states[:0], "rewards": t.rewards[:0],
+                    "behaviour_probs": t.behaviour_probs[:0]},
+         r"invalid demonstrations\[1\]: an episode of 0 steps: expected at least 1"),
+    ],
+)
+def test_a_demonstration_that_does_not_fit_the_env_is_refused(
+    corridor_demonstrations, change, pattern
+):
+    first, second = corridor_demonstrations
+    demonstrations_refused([first, edited(second, **change(second))], CORRIDOR, pattern)
+
+
+def test_continuous_demonstrations_must_be_actions_in_the_box():
+    env = make_vector_env(HELICOPTER, 1)
+    rng = np.random.default_rng(0)
+    (demonstration,) = run_episodes(
+        env, lambda o, rows: (rng.uniform(-1, 1, (len(o), 4)), None, None), 1, seed=0
+    )
+    actions = demonstration.actions.copy()
+    actions[1, 2] = 1.5
+    demonstrations_refused(
+        [edited(demonstration, actions=actions)], HELICOPTER,
+        r"invalid demonstrations\[0\]: action \[.*1\.5.*\] at step 1 is not in the env's "
+        r"Box\(-1.0, 1.0, \(4,\), float64\)",
+    )
+    learner = agents.make("policyboost", n_trajectories=2, demonstrations=[demonstration])
+    assert len(learner.learn(HELICOPTER, 1, seed=0)) == 1
