@@ -76,6 +76,11 @@ REQUIRED_FIELDS = (
     "terminated", "truncated", "goal_reached", "sha256",
 )
 OPTIONAL_FIELDS = ("details",)
+NPY_MAGIC = b"\x93NUMPY"
+"""The first bytes of a ``.npy`` file (one array)."""
+ZIP_MAGICS = (b"PK\x03\x04", b"PK\x05\x06")
+"""The first bytes of a zip archive (with members, or empty): what ``numpy.load`` reads
+as a ``.npz`` file."""
 
 
 def package_version() -> str:
@@ -318,8 +323,23 @@ def save(path: str | os.PathLike, episodes: Sequence[Episode]) -> None:
 
 
 def _load_arrays(path: Path, where: str) -> dict[str, np.ndarray]:
+    """The arrays of a ``.npz`` file. What is not a zip archive is refused by its first
+    bytes, as ``numpy.load`` tells them apart: it would read a ``.npy`` file as one array
+    and try anything else as a pickle."""
     if not path.is_file():
         raise DemoFileError(where, None, "path", "no such file")
+    try:
+        with open(path, "rb") as stream:
+            magic = stream.read(len(NPY_MAGIC))
+    except OSError as error:
+        raise DemoFileError(where, None, "path", f"not a readable .npz file ({error})") from None
+    if not magic.startswith(ZIP_MAGICS):
+        what = "a single .npy array" if magic == NPY_MAGIC else "not a zip archive"
+        raise DemoFileError(
+            where, None, "path",
+            f"not a readable .npz file ({what}: expected a .npz archive of arrays, as "
+            "numpy.savez writes)",
+        )
     try:
         with np.load(path, allow_pickle=False) as npz:
             return {name: npz[name] for name in npz.files}

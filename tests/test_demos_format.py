@@ -146,6 +146,20 @@ def test_a_truncated_file_is_rejected(corridor_file, tmp_path):
     rejected(tmp_path / "missing.npz", "path", None, "no such file")
 
 
+def test_a_file_that_is_not_a_npz_archive_is_rejected_saying_what_it_is(tmp_path):
+    single = tmp_path / "x.npy"
+    np.save(single, np.zeros(3))
+    rejected(single, "path", None,
+             r"not a readable \.npz file \(a single \.npy array: expected a \.npz archive "
+             r"of arrays, as numpy\.savez writes\)$")
+    text = tmp_path / "notes.npz"
+    text.write_text("episode 1: left, left, right\n")
+    message = rejected(text, "path", None,
+                       r"not a readable \.npz file \(not a zip archive: expected a \.npz "
+                       r"archive of arrays, as numpy\.savez writes\)$")
+    assert "pickle" not in message
+
+
 def test_a_wrong_format_version_is_rejected(corridor_file, tmp_path):
     arrays = arrays_of(corridor_file)
     for version in (2, "1", True, None):
