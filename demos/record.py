@@ -20,7 +20,9 @@ read back and replayed (:func:`demos.load`) before the recorder reports success.
 is recorded tick by tick (``decision="tick"``); :func:`demos.load` cuts the recording
 into junction steps when asked.
 
-``--out`` must end in ``.npz``; an existing file is refused unless ``--overwrite``.
+``--out`` must end in ``.npz``, in a directory that exists and can be written, checked
+before the window opens (:func:`pb_core.files.check_output_path`); an existing file is
+refused unless ``--overwrite``.
 """
 
 from __future__ import annotations
@@ -46,6 +48,7 @@ from demos.controls import (
 from demos.format import Episode, constructor_kwargs, save
 from demos.replay import load
 from pb_core.checks import check_positive_int, check_seed
+from pb_core.files import check_output_path
 from pb_core.scoring import scoring_of
 from pb_envs.rendering import import_pygame
 
@@ -94,13 +97,10 @@ class Recorder:
                 f"unknown env id {env_id!r}: expected one of {', '.join(CONTROLS)} "
                 "(the envs with recorder keys)"
             )
-        self.out = Path(out)
-        if self.out.suffix != ".npz":
+        if Path(out).suffix != ".npz":
             raise ValueError(f"invalid --out {str(out)!r}: expected a file name ending in .npz")
-        if self.out.exists() and not overwrite:
-            raise ValueError(
-                f"invalid --out {str(out)!r}: the file exists (pass --overwrite to replace it)"
-            )
+        # Before anyone plays: a path that cannot be written would lose the first episode.
+        self.out = check_output_path(out, overwrite=overwrite)
         self.n_episodes = check_positive_int("episodes", episodes)
         self.seed = fresh_seed() if seed is None else check_seed(seed)
         self.controls = CONTROLS[env_id]

@@ -1,7 +1,8 @@
 """The foundation every package of PolicyBoost Bench may import (numpy and the stdlib only).
 
 - :mod:`pb_core.checks`: the one-line argument checks (seeds, ints, numbers, choices).
-- :mod:`pb_core.files`: atomic file writing (a temporary name, then a rename).
+- :mod:`pb_core.files`: atomic file writing (a temporary name, then a rename), and the
+  check of an output path before the work that will write it.
 - :mod:`pb_core.scoring`: how an env's episodes are scored, which every env declares.
 - :mod:`pb_core.trajectory`: :class:`~pb_core.trajectory.Trajectory`, one recorded
   episode: what the learners learn from and what a demonstration file holds.

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -226,6 +228,45 @@ def test_an_existing_file_is_refused_unless_overwrite(tmp_path, lines):
     recorder.stop()
     recorder.close()
     assert path.read_bytes() == b"precious"  # nothing finished: the old file stays
+
+
+@pytest.mark.parametrize(
+    ("out", "problem"),
+    [
+        ("missing/demo.npz", "its directory '{tmp}/missing' does not exist"),
+        ("a-file/demo.npz", "'{tmp}/a-file' is a file, not a directory"),
+        ("folder.npz", "it is a directory: expected a file name"),
+    ],
+)
+def test_the_output_path_is_checked_before_anyone_plays(tmp_path, lines, capsys, out, problem):
+    (tmp_path / "a-file").write_text("x")
+    (tmp_path / "folder.npz").mkdir()
+    path = tmp_path / out
+    expected = f"invalid output path {str(path)!r}: {problem.format(tmp=tmp_path)}"
+    with pytest.raises(ValueError) as caught:
+        Recorder("CorridorWorld-PB-v0", path, echo=lines.append)
+    assert str(caught.value) == expected
+    assert lines == []  # refused before the window opened and the session was announced
+    with pytest.raises(SystemExit) as exit_info:
+        pb_bench(["record", "CorridorWorld-PB-v0", "--out", str(path)])
+    assert exit_info.value.code == 2
+    assert capsys.readouterr().err == f"pb-bench record: error: {expected}\n"
+
+
+def test_a_directory_that_cannot_be_written_is_refused_before_anyone_plays(tmp_path, lines):
+    folder = tmp_path / "read-only"
+    folder.mkdir()
+    folder.chmod(0o500)
+    # Permissions do not stop root; sysfs refuses a new file to root too.
+    refusing = Path("/sys") if os.geteuid() == 0 else folder
+    path = refusing / "demo.npz"
+    try:
+        with pytest.raises(ValueError, match=rf"^invalid output path '{path}': cannot create "
+                                             rf"a file in '{refusing}' \(.+\)$"):
+            Recorder("CorridorWorld-PB-v0", path, echo=lines.append)
+        assert lines == []
+    finally:
+        folder.chmod(0o700)
 
 
 def test_pb_bench_record_runs_the_recorder(tmp_path, capsys):

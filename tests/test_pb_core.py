@@ -3,12 +3,14 @@
 import json
 import os
 import stat
+import tempfile
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from pb_core.checks import check_choice, check_number, check_positive_int, check_seed
-from pb_core.files import write_atomically, write_json_atomically
+from pb_core.files import check_output_path, write_atomically, write_json_atomically
 from pb_core.scoring import (
     GAME_SCORE,
     HOVERING_STEPS,
@@ -70,6 +72,61 @@ def _trajectory(rewards, goal_reached, scoring, terminated=True, horizon=10):
         terminated=terminated, truncated=not terminated, goal_reached=goal_reached,
         horizon=horizon, scoring=scoring,
     )
+
+
+def can_create_a_file_in(folder) -> bool:
+    try:
+        tempfile.TemporaryFile(dir=folder).close()
+    except OSError:
+        return False
+    return True
+
+
+@pytest.fixture
+def read_only_directory(tmp_path):
+    """A directory no file can be created in: one without write permission, or, for root
+    (whom permissions do not stop), sysfs."""
+    folder = tmp_path / "read-only"
+    folder.mkdir()
+    folder.chmod(0o500)
+    refusing = [d for d in (folder, Path("/sys")) if not can_create_a_file_in(d)]
+    if not refusing:
+        pytest.skip("no directory here refuses a new file")
+    yield refusing[0]
+    folder.chmod(0o700)
+
+
+def test_a_new_output_path_in_a_writable_directory_is_accepted(tmp_path):
+    path = check_output_path(tmp_path / "out.json", overwrite=False)
+    assert path == tmp_path / "out.json" and not path.exists()
+    assert list(tmp_path.iterdir()) == []  # checked, nothing left behind
+    (tmp_path / "old.json").write_text("{}")
+    assert check_output_path(str(tmp_path / "old.json"), overwrite=True) == tmp_path / "old.json"
+    assert (tmp_path / "old.json").read_text() == "{}"
+
+
+def test_a_bad_output_path_is_one_line_naming_it(tmp_path, read_only_directory):
+    (tmp_path / "a-file").write_text("x")
+    (tmp_path / "old.json").write_text("{}")
+    (tmp_path / "folder").mkdir()
+    cases = [
+        (tmp_path / "missing" / "out.json", "its directory '{parent}' does not exist"),
+        (tmp_path / "a-file" / "out.json", "'{parent}' is a file, not a directory"),
+        (tmp_path / "a-file" / "deeper" / "out.json",
+         f"'{tmp_path / 'a-file'}' is a file, not a directory"),
+        (tmp_path / "folder", "it is a directory: expected a file name"),
+        (tmp_path / "old.json", "the file exists (pass --overwrite to replace it)"),
+        (os.path.join(read_only_directory, "out.json"),
+         "cannot create a file in '{parent}'"),
+    ]
+    for path, problem in cases:
+        with pytest.raises(ValueError) as caught:
+            check_output_path(path, overwrite=False)
+        message = str(caught.value)
+        expected = problem.format(parent=os.path.dirname(path))
+        assert message.startswith(f"invalid output path {str(path)!r}: {expected}"), message
+        assert "\n" not in message
+    assert (tmp_path / "old.json").read_text() == "{}"
 
 
 def test_steps_to_goal_holds_the_goal_reward_only_when_the_goal_was_reached():
