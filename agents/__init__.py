@@ -10,8 +10,9 @@ from __future__ import annotations
 import os
 from typing import Any
 
-from agents.base import IterationRecord, Learner, read_learner_document
+from agents.base import IterationRecord, Learner
 from agents.configs import named_params
+from agents.learner_file import read_learner_document
 from agents.lspi import LSPI
 from agents.nppg import NPPG
 from agents.policyboost import PolicyBoost

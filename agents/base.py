@@ -13,7 +13,8 @@
   included), on a batch (discrete actions); ``act(observations, deterministic)`` draws
   from β, or takes the family's greedy action when ``deterministic``.
 - ``save(path)`` / ``load(path)`` round-trip exactly: the loaded learner gives the same
-  probabilities on any input. Files are JSON, written atomically (:mod:`pb_core.files`).
+  probabilities on any input. Files are JSON, written atomically (:mod:`pb_core.files`);
+  ``load`` checks every field first (:mod:`agents.learner_file`).
 
 Random streams. The run's seed splits (``numpy.random.SeedSequence``, ``protocol.md``)
 into the env's stream, the training action stream, the learner's own streams, and an
@@ -25,7 +26,6 @@ training bit-identical.
 from __future__ import annotations
 
 import inspect
-import json
 import os
 import time
 from abc import ABC, abstractmethod
@@ -36,13 +36,18 @@ from typing import Any, ClassVar
 import numpy as np
 
 from agents.episodes import make_vector_env, run_episodes
+from agents.learner_file import (
+    FORMAT_VERSION,
+    Fields,
+    file_error,
+    read_learner_document,
+    shown,
+)
 from agents.policies import DiscreteFamily, PolicyFamily
 from agents.spaces import check_box_observations
 from pb_core.checks import check_positive_int, check_seed
 from pb_core.files import write_json_atomically
 from pb_core.trajectory import Trajectory
-
-FORMAT_VERSION = 2
 
 
 @dataclass(frozen=True)
@@ -111,25 +116,6 @@ def iteration_record(
 
 
 Callback = Callable[[IterationRecord, "Learner"], None]
-
-
-def read_learner_document(path: str | os.PathLike) -> dict[str, Any]:
-    try:
-        with open(path) as stream:
-            document = json.load(stream)
-    except json.JSONDecodeError as error:
-        raise ValueError(f"invalid learner file {str(path)!r}: not JSON ({error})") from None
-    required = ("learner", "params", "observation_shape", "state")
-    if not isinstance(document, dict) or not all(key in document for key in required):
-        raise ValueError(
-            f"invalid learner file {str(path)!r}: expected the keys {', '.join(required)}"
-        )
-    if document.get("format_version") != FORMAT_VERSION:
-        raise ValueError(
-            f"invalid learner file {str(path)!r}: format_version "
-            f"{document.get('format_version')!r}, expected {FORMAT_VERSION}"
-        )
-    return document
 
 
 class Learner(ABC):
@@ -296,8 +282,10 @@ class Learner(ABC):
         """The learned state, JSON-serialisable, for :meth:`save`."""
 
     @abstractmethod
-    def _restore(self, state: dict[str, Any]) -> None:
-        """Inverse of :meth:`_state`."""
+    def _restore(self, state: Fields) -> None:
+        """Inverse of :meth:`_state`, on a learner built from the file's ``params`` and
+        ``observation_shape``: every field of ``state`` read through its checks
+        (:class:`~agents.learner_file.Fields`), consistent with those two."""
 
     def save(self, path: str | os.PathLike) -> None:
         write_json_atomically(
@@ -313,16 +301,43 @@ class Learner(ABC):
 
     @classmethod
     def load(cls, path: str | os.PathLike) -> Learner:
+        """The learner saved in ``path``, every field of the file checked first
+        (:mod:`agents.learner_file`): a problem is one line naming the file and the field."""
         document = read_learner_document(path)
         if document["learner"] != cls.name:
             raise ValueError(
                 f"invalid learner file {str(path)!r}: holds {document['learner']!r}, "
                 f"not {cls.name!r} (use agents.load to dispatch on the name)"
             )
-        learner = cls(**document["params"])
-        learner.observation_shape = tuple(int(k) for k in document["observation_shape"])
-        learner._restore(document["state"])
+        learner = cls._from_params(path, document["params"])
+        learner.observation_shape = tuple(document["observation_shape"])
+        learner._restore(Fields(path, "state", document["state"]))
         return learner
+
+    @classmethod
+    def _from_params(cls, path: str | os.PathLike, params: dict[str, Any]) -> Learner:
+        """The learner of a file's ``params``: every hyperparameter (what
+        :meth:`get_params` saved) and no other, checked by the constructor."""
+        names = [
+            name for name in inspect.signature(cls.__init__).parameters
+            if name != "self" and name not in cls.data_arguments
+        ]
+        for name in params:
+            if name not in names:
+                raise file_error(
+                    path, f"params.{name} {shown(params[name])}: not a hyperparameter of "
+                    f"{cls.name}"
+                )
+        for name in names:
+            if name not in params:
+                raise file_error(
+                    path, f"params.{name} is missing: expected every hyperparameter of "
+                    f"{cls.name}"
+                )
+        try:
+            return cls(**params)
+        except (TypeError, ValueError) as error:
+            raise file_error(path, f"params: {error}") from None
 
 
 class BatchLearner(Learner):

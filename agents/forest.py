@@ -265,6 +265,24 @@ class Forest:
         return scores
 
 
+def model_feature_infos(text: str) -> list[str]:
+    """The ``feature_infos`` of a LightGBM model text's header, one entry per feature, as
+    LightGBM wrote them from the data of the model's first fit: ``[min:max]`` of a
+    numerical feature, ``-1:c:c:...`` of a categorical one (its NaN bin, then the
+    categories it kept, most frequent first; a category seen fewer than
+    ``min_data_in_bin`` (3) times, after the two most frequent, is left out), ``none`` for
+    a feature of one value."""
+    header, n_features, _ = _split_model_text(text)
+    fields = dict(line.split("=", 1) for line in header.splitlines() if "=" in line)
+    infos = fields.get("feature_infos", "").split()
+    if len(infos) != n_features:
+        raise _invalid(
+            f"feature_infos has {len(infos)} entries, expected {n_features} "
+            "(max_feature_idx + 1)"
+        )
+    return infos
+
+
 def _invalid(reason: str) -> ValueError:
     return ValueError(f"invalid LightGBM model text: {reason}")
 

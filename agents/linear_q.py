@@ -13,6 +13,7 @@ import numpy as np
 from gymnasium import spaces
 
 from agents.fourier import FourierBasis
+from agents.learner_file import Fields
 
 
 class LinearQ:
@@ -50,16 +51,33 @@ class LinearQ:
         }
 
     @classmethod
-    def from_state(cls, state: dict[str, Any]) -> LinearQ:
-        weights = np.asarray(state["weights"], dtype=np.float64)
-        q = cls(FourierBasis(state["low"], state["high"], int(state["order"])), len(weights))
-        if weights.shape != q.weights.shape:
-            raise ValueError(
-                f"invalid linear Q state: weights of shape {weights.shape}, "
-                f"expected {q.weights.shape}"
+    def from_fields(cls, q: Fields, order: int, observation_shape: tuple[int, ...]) -> LinearQ:
+        """The inverse of :meth:`state`, from a learner file's ``q`` (its every field
+        checked): the basis of ``order`` (the learner's ``params.order``) over the bounds
+        of a one-dimensional observation, and a row of weights per action."""
+        q.only(("low", "high", "order", "weights"))
+        shape = list(observation_shape)
+        if len(shape) != 1:
+            raise q.error(
+                f"observation_shape {shape}: expected one dimension, the vector a Fourier "
+                "basis is over"
             )
-        q.weights = weights
-        return q
+        bounds = f"per value of observation_shape {shape}"
+        low = q.array("low", tuple(shape), f"the basis's lower bound {bounds}")
+        high = q.array("high", tuple(shape), f"the basis's upper bound {bounds}")
+        if not (high > low).all():
+            raise q.fail("high", f"{high.tolist()}: expected above {q.name}.low {low.tolist()}")
+        saved_order = q.integer("order", 0)
+        if saved_order != order:
+            raise q.fail("order", f"{saved_order}: expected {order}, params.order")
+        basis = q.checked("order", lambda: FourierBasis(low, high, order))
+        weights = q.array(
+            "weights", ("n_actions", basis.n_features),
+            f"a row per action of the {basis.n_features} basis features",
+        )
+        linear_q = cls(basis, len(weights))
+        linear_q.weights = weights
+        return linear_q
 
 
 class LinearQPolicy:

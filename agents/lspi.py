@@ -54,6 +54,7 @@ import numpy as np
 
 from agents.base import BatchLearner
 from agents.fourier import basis_size
+from agents.learner_file import Fields, shown
 from agents.linear_q import LinearQ, LinearQPolicy
 from agents.policies import EpsilonGreedyFamily
 from agents.spaces import check_box_observations, is_discrete_from_zero
@@ -275,6 +276,17 @@ class LSPI(LinearQPolicy, BatchLearner):
     def _state(self) -> dict[str, Any]:
         return {"q": self._trained(self.q).state(), "policy_iterations": self.policy_iterations}
 
-    def _restore(self, state: dict[str, Any]) -> None:
-        self.q = LinearQ.from_state(state["q"])
-        self.policy_iterations = [int(k) for k in state["policy_iterations"]]
+    def _restore(self, state: Fields) -> None:
+        """Q (:meth:`agents.linear_q.LinearQ.from_fields`) and the LSTDQ solves of every
+        iteration, each in 1..``max_policy_iterations``."""
+        state.only(("q", "policy_iterations"))
+        q = LinearQ.from_fields(state.object("q"), self.order, self.observation_shape)
+        what = f"the LSTDQ solves of each iteration, in 1..{self.max_policy_iterations}"
+        solves = (
+            np.zeros(0, dtype=np.int64) if state.get("policy_iterations") == []
+            else state.array("policy_iterations", ("n",), what, integer=True)
+        )
+        if ((solves < 1) | (solves > self.max_policy_iterations)).any():
+            raise state.fail("policy_iterations", f"{shown(solves.tolist())}: expected {what}")
+        self.q = q
+        self.policy_iterations = solves.tolist()

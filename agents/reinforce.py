@@ -53,6 +53,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from agents.base import BatchLearner
+from agents.learner_file import Fields, read_box
 from agents.policies import GaussianFamily, GibbsFamily, is_bounded_vector_box, softmax
 from agents.spaces import check_box_observations, is_discrete_from_zero
 from pb_core.checks import check_number, check_positive_int
@@ -255,26 +256,37 @@ class Reinforce(BatchLearner):
             "preferences": self.preferences.tolist(),
         }
 
-    def _restore(self, state: dict[str, Any]) -> None:
-        if "weights" in state:
-            self._linear_policy(
-                np.array(state["action_low"], dtype=np.float64),
-                np.array(state["action_high"], dtype=np.float64),
+    def _restore(self, state: Fields) -> None:
+        """The saved policy (:meth:`_state`), its every field checked: the action box and
+        W over the observation's features (continuous actions), or the grid's bounds and
+        its table of a row per cell (discrete)."""
+        shape = list(self.observation_shape)
+        width = int(np.prod(shape))
+        if "weights" in state or "action_low" in state:
+            state.only(("action_low", "action_high", "weights"))
+            low, high = read_box(state)
+            self.weights = state.array(
+                "weights", (len(low), width + 1),
+                f"a row per action dimension of {state.name}.action_low, of a weight per "
+                f"value of observation_shape {shape} and a constant",
             )
-            weights = np.asarray(state["weights"], dtype=np.float64)
-            if weights.shape != (len(self.family.low), int(np.prod(self.observation_shape)) + 1):
-                raise ValueError(
-                    f"invalid REINFORCE state: weights of shape {weights.shape}, expected "
-                    f"({len(self.family.low)}, {int(np.prod(self.observation_shape)) + 1})"
-                )
-            self.weights = weights
+            self._linear_policy(low, high)
             return
-        self.grid = Grid(state["low"], state["high"], self.bins)
-        preferences = np.asarray(state["preferences"], dtype=np.float64)
-        if preferences.ndim != 2 or len(preferences) != self.grid.n_cells:
-            raise ValueError(
-                f"invalid REINFORCE state: preferences of shape {preferences.shape}, "
-                f"expected ({self.grid.n_cells}, n_actions)"
+        state.only(("low", "high", "preferences"))
+        if len(shape) != 1:
+            raise state.error(
+                f"observation_shape {shape}: expected one dimension, the vector a grid is over"
             )
-        self.preferences = preferences
-
+        bounds = f"per value of observation_shape {shape}"
+        low = state.array("low", (width,), f"the grid's lower bound {bounds}")
+        high = state.array("high", (width,), f"the grid's upper bound {bounds}")
+        if not (high > low).all():
+            raise state.fail(
+                "high", f"{high.tolist()}: expected above {state.name}.low {low.tolist()}"
+            )
+        self.grid = Grid(low, high, self.bins)
+        self.preferences = state.array(
+            "preferences", (self.grid.n_cells, "n_actions"),
+            f"a row of preferences per cell of the grid (params.bins {self.bins} per value of "
+            f"observation_shape {shape})",
+        )

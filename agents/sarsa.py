@@ -55,6 +55,7 @@ from gymnasium import spaces
 from agents.base import Learner
 from agents.episodes import env_horizon
 from agents.fourier import basis_size
+from agents.learner_file import Fields
 from agents.linear_q import LinearQ, LinearQPolicy
 from agents.policies import EpsilonGreedyFamily
 from agents.spaces import check_box_observations, is_discrete_from_zero
@@ -280,9 +281,20 @@ class SarsaLambda(LinearQPolicy, Learner):
     def _state(self) -> dict[str, Any]:
         return {"q": self._trained(self.q).state(), "alpha": self.alpha}
 
-    def _restore(self, state: dict[str, Any]) -> None:
-        self.q = LinearQ.from_state(state["q"])
-        self.alpha = float(state["alpha"])
+    def _restore(self, state: Fields) -> None:
+        """Q (:meth:`agents.linear_q.LinearQ.from_fields`; with ``action_set``, a row of
+        weights per listed action) and α, in (0, ``step_size``]: it only shrinks."""
+        state.only(("q", "alpha"))
+        q = LinearQ.from_fields(state.object("q"), self.order, self.observation_shape)
+        if self._action_vectors is not None and len(self._action_vectors) != q.n_actions:
+            raise state.error(
+                f"params.action_set of {len(self._action_vectors)} actions: expected "
+                f"{q.n_actions}, the rows of {state.name}.q.weights"
+            )
+        self.alpha = state.number(
+            "alpha", 0.0, self.step_size, "the bounded step size (from params.step_size down)"
+        )
+        self.q = q
 
 
 def _checked_action_set(action_set: Any) -> np.ndarray | None:

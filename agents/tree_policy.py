@@ -43,6 +43,8 @@ import numpy as np
 from gymnasium import spaces
 
 from agents.base import BatchLearner
+from agents.forest import model_feature_infos
+from agents.learner_file import Fields, read_box, shown
 from agents.policies import GaussianFamily, GibbsFamily, PolicyFamily, is_bounded_vector_box
 from agents.potential import TreePotential, VectorTreePotential, action_feature_columns
 from agents.spaces import is_discrete_from_zero
@@ -172,33 +174,110 @@ class TreePolicyLearner(BatchLearner):
             "model": potential.model_string(),
         }
 
-    def _restore(self, state: dict[str, Any]) -> None:
-        if "models" in state:
-            self._continuous_policy(
-                np.array(state["action_low"], dtype=np.float64),
-                np.array(state["action_high"], dtype=np.float64),
-            )
-            self.potential.load_model_strings(state["models"])
-        else:
-            n_actions = int(state["n_actions"])
-            columns = state.get("action_columns")
-            if columns is not None:
-                columns = self._saved_columns(columns, n_actions)
-            self._discrete_policy(n_actions, columns)
-            self.potential.load_model_string(state["model"])
+    def _restore(self, state: Fields) -> None:
+        """The saved potential (:meth:`_state`), its every field checked: the box and one
+        model per action dimension over the observation (continuous actions), or the
+        number of actions, the action feature columns and the one model over the
+        observation, those columns and the action (discrete)."""
+        shape = list(self.observation_shape)
+        width = int(np.prod(shape))
+        if "models" in state or "action_low" in state:
+            state.only(("action_low", "action_high", "models"))
+            low, high = read_box(state)
+            models = state.get("models")
+            if (not isinstance(models, list) or len(models) != len(low)
+                    or not all(isinstance(text, str) for text in models)):
+                given = (f"a list of {len(models)}" if isinstance(models, list)
+                         else shown(models))
+                raise state.fail(
+                    "models", f"{given}: expected a list of {len(low)} LightGBM model texts, "
+                    f"one per action dimension of {state.name}.action_low"
+                )
+            for text in models:
+                self._check_model_width(
+                    state, "models", text, width, f"the {width} values of observation_shape {shape}"
+                )
+            self._continuous_policy(low, high)
+            state.checked("models", lambda: self.potential.load_model_strings(models))
+            return
+        state.only(("n_actions", "action_columns", "model"))
+        n_actions = state.integer("n_actions", 1)
+        columns = self._saved_columns(state, n_actions, width)
+        text = state.text("model", "the LightGBM model text of the trees")
+        block = 0 if columns is None else columns.shape[1]
+        infos = self._check_model_width(
+            state, "model", text, block + width + 1,
+            ("" if columns is None else f"the {block} action features, ")
+            + f"the {width} values of observation_shape {shape} and the action",
+        )
+        if infos is not None:
+            check_action_categories(state, infos[-1], n_actions)
+        self._discrete_policy(n_actions, columns)
+        state.checked("model", lambda: self.potential.load_model_string(text))
 
-    def _saved_columns(self, columns: Any, n_actions: int) -> np.ndarray:
-        """A learner file's ``action_columns``: one row of column indices (-1: none) per
-        action, within the saved observation's width."""
-        width = int(np.prod(self._trained(self.observation_shape)))
-        array = np.asarray(columns)
-        if (array.ndim != 2 or len(array) != n_actions or array.dtype.kind not in "iu"
-                or (array < -1).any() or (array >= width).any()):
-            raise ValueError(
-                f"invalid learner file state action_columns {columns!r}: expected {n_actions} "
-                f"rows of column indices in [-1, {width})"
+    @staticmethod
+    def _check_model_width(
+        state: Fields, key: str, text: str, n_features: int, what: str
+    ) -> list[str] | None:
+        """The ``feature_infos`` of a saved model text (None for the empty text of no
+        tree), which must be over ``n_features`` features."""
+        if not text:
+            return None
+        infos = state.checked(key, lambda: model_feature_infos(text))
+        if len(infos) != n_features:
+            raise state.fail(key, f"over {len(infos)} features: expected {n_features}, {what}")
+        return infos
+
+    def _saved_columns(self, state: Fields, n_actions: int, width: int) -> np.ndarray | None:
+        """A learner file's ``action_columns``: None as ``params.action_features`` is None,
+        else one row of column indices (-1: none) per action, within the observation's
+        width (and the columns ``params.action_features`` lists, if it lists them). A file
+        written before action features existed has no ``action_columns``: None."""
+        saved = state.get("action_columns") if "action_columns" in state else None
+        if saved is None or self.action_features is None:
+            if saved is not None or self.action_features is not None:
+                raise state.fail(
+                    "action_columns", f"{shown(saved)}: expected "
+                    + ("None, as params.action_features is None" if saved is not None else
+                       f"the columns of params.action_features {shown(self.action_features)}")
+                )
+            return None
+        what = f"{n_actions} rows of column indices in [-1, {width})"
+        columns = state.array("action_columns", (n_actions, "k"), what, integer=True)
+        if (columns < -1).any() or (columns >= width).any():
+            raise state.fail("action_columns", f"{shown(saved)}: expected {what}")
+        if isinstance(self.action_features, list) and not np.array_equal(
+            columns, action_feature_columns(self.action_features, n_actions, width)
+        ):
+            raise state.fail(
+                "action_columns", f"{shown(saved)}: expected the columns of "
+                f"params.action_features {shown(self.action_features)}"
             )
-        return array.astype(np.int64)
+        return columns
+
+
+def check_action_categories(state: Fields, info: str, n_actions: int) -> None:
+    """``state.n_actions`` is the number of actions the model was fitted over.
+
+    Its first tree was fitted to trajectories of Ψ0, a constant potential under which
+    every action is equally likely, so the categories of the action feature that LightGBM
+    kept from that data (:func:`agents.forest.model_feature_infos`) go up to the last
+    action (``none``: the feature took one value, which says nothing of the count).
+    """
+    if info == "none":
+        return
+    try:
+        categories = [int(c) for c in info.split(":")]
+    except ValueError:
+        raise state.fail(
+            "model", f"its last feature is {info!r}: expected the categorical action"
+        ) from None
+    actions = max(categories) + 1
+    if actions != n_actions:
+        raise state.fail(
+            "n_actions", f"{n_actions}: expected {actions}, the actions its {state.name}.model "
+            f"was fitted over (its action feature's categories 0..{actions - 1})"
+        )
 
 
 def check_action_features(value: Any) -> str | list[list[int]] | None:

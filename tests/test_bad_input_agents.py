@@ -4,6 +4,7 @@ edited learner files. And Gymnasium's own envs, whose spaces fit, are learned.""
 
 from __future__ import annotations
 
+import json
 import re
 
 import gymnasium as gym
@@ -15,6 +16,7 @@ from gymnasium.vector import AutoresetMode
 import agents
 import pb_envs  # noqa: F401  (registers the env ids)
 from agents.episodes import make_vector_env, run_episodes
+from pb_bench.cli import main as pb_bench
 from pb_core.scoring import RETURN
 from pb_core.trajectory import Trajectory
 
@@ -344,3 +346,176 @@ def test_continuous_demonstrations_must_be_actions_in_the_box():
     )
     learner = agents.make("policyboost", n_trajectories=2, demonstrations=[demonstration])
     assert len(learner.learn(HELICOPTER, 1, seed=0)) == 1
+# ----- learner files -----------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def saved(tmp_path_factory):
+    """One saved file of every kind of learner state: name → (path, document)."""
+    folder = tmp_path_factory.mktemp("learners")
+    runs = {
+        "policyboost": ("policyboost", {"n_trajectories": 3}, CORRIDOR),
+        "policyboost-continuous": ("policyboost", {"n_trajectories": 2}, HELICOPTER),
+        "nppg": ("nppg", {"n_trajectories": 3}, CORRIDOR),
+        "reinforce": ("reinforce", {"n_trajectories": 3}, CORRIDOR),
+        "reinforce-continuous": ("reinforce", {"n_trajectories": 2}, HELICOPTER),
+        "sarsa": ("sarsa", {"n_trajectories": 1}, CORRIDOR),
+        "lspi": ("lspi", {"n_trajectories": 3}, CORRIDOR),
+    }
+    files = {}
+    for kind, (name, params, env_id) in runs.items():
+        learner = agents.make(name, **params)
+        learner.learn(env_id, 2, seed=0)
+        path = folder / f"{kind}.json"
+        learner.save(path)
+        files[kind] = json.loads(path.read_text())
+    return files
+
+
+REMOVE = object()
+
+
+def with_edit(document, field, value):
+    """A copy of ``document`` with the dotted ``field`` set to ``value`` (or removed)."""
+    copy = json.loads(json.dumps(document))
+    *parents, last = field.split(".")
+    holder = copy
+    for parent in parents:
+        holder = holder[parent]
+    if value is REMOVE:
+        del holder[last]
+    else:
+        holder[last] = value(holder[last]) if callable(value) else value
+    return copy
+
+
+COMMON_EDITS = [
+    ("format_version", REMOVE), ("format_version", 3), ("format_version", "2"),
+    ("learner", REMOVE), ("learner", 7),
+    ("params", REMOVE), ("params", [1]),
+    ("observation_shape", REMOVE), ("observation_shape", [0]), ("observation_shape", "1"),
+    ("observation_shape", [1.5]), ("observation_shape", [True]), ("observation_shape", [3]),
+    ("state", REMOVE), ("state", []),
+]
+TREE_DISCRETE_EDITS = [
+    ("state.n_actions", REMOVE), ("state.n_actions", 7), ("state.n_actions", 1),
+    ("state.n_actions", 0), ("state.n_actions", "2"), ("state.n_actions", 2.0),
+    ("state.n_actions", True),
+    ("state.action_columns", [[0], [0]]),
+    ("state.model", REMOVE), ("state.model", 5), ("state.model", "not a model"),
+    ("state.model", lambda m: m.replace("max_feature_idx=1", "max_feature_idx=2")),
+    ("state.model", lambda m: m.replace("-1:0:1", "-1:0:1:2")),
+]
+EDITS = {
+    "policyboost": [
+        *COMMON_EDITS, *TREE_DISCRETE_EDITS,
+        ("params.epsilon", 2.0), ("params.epsilon", REMOVE), ("params.depth", 3),
+        ("params.action_features", "env"),
+    ],
+    "nppg": [*TREE_DISCRETE_EDITS, ("params.stationary_rate", 0.0)],
+    "policyboost-continuous": [
+        ("state.action_low", REMOVE), ("state.action_low", [-1.0] * 3),
+        ("state.action_low", [None] * 4), ("state.action_low", "low"),
+        ("state.action_high", [-2.0] * 4), ("state.action_high", [float("nan")] * 4),
+        ("state.models", REMOVE), ("state.models", lambda m: m[:3]), ("state.models", [5] * 4),
+        ("state.models", lambda m: [t.replace("max_feature_idx=11", "max_feature_idx=12")
+                                    for t in m]),
+        ("state.n_actions", 2), ("observation_shape", [11]),
+    ],
+    "reinforce": [
+        *COMMON_EDITS,
+        ("state.low", REMOVE), ("state.low", [0.0, 0.0]), ("state.low", [float("inf")]),
+        ("state.high", lambda h: [-5.0]), ("state.high", ["x"]),
+        ("state.preferences", REMOVE), ("state.preferences", lambda p: p[:-1]),
+        ("state.preferences", lambda p: [[*row[:1], float("nan")] for row in p]),
+        ("params.bins", 11), ("params.bins", 0),
+    ],
+    "reinforce-continuous": [
+        ("state.weights", REMOVE), ("state.weights", lambda w: [row[:-1] for row in w]),
+        ("state.weights", lambda w: [[float("inf")] * len(row) for row in w]),
+        ("state.action_low", lambda low: low[:2]), ("state.action_high", "high"),
+    ],
+    "sarsa": [
+        *COMMON_EDITS,
+        ("state.alpha", REMOVE), ("state.alpha", -1.0), ("state.alpha", 2.0),
+        ("state.alpha", float("nan")), ("state.alpha", "1"),
+        ("state.q", REMOVE), ("state.q", 3),
+        ("state.q.order", REMOVE), ("state.q.order", 2), ("state.q.order", -1),
+        ("state.q.low", [0.0, 0.0]), ("state.q.high", lambda h: [-2.0]),
+        ("state.q.weights", REMOVE), ("state.q.weights", lambda w: [row[:-1] for row in w]),
+        ("state.q.weights", lambda w: [[float("nan")] * len(row) for row in w]),
+        ("state.q.unknown", 1), ("params.action_set", [[0.0], [1.0], [2.0]]),
+    ],
+    "lspi": [
+        ("state.policy_iterations", REMOVE), ("state.policy_iterations", [0]),
+        ("state.policy_iterations", [11]), ("state.policy_iterations", "3"),
+        ("state.q.weights", lambda w: [row[:-1] for row in w]), ("state.q.order", 4),
+    ],
+}
+CASES = [(kind, field, value) for kind, edits in EDITS.items() for field, value in edits]
+
+
+def case_id(case):
+    kind, field, value = case
+    shown = "removed" if value is REMOVE else "edited" if callable(value) else repr(value)
+    return f"{kind}:{field}={shown}"[:80]
+
+
+@pytest.mark.parametrize("case", CASES, ids=[case_id(c) for c in CASES])
+def test_an_edited_learner_file_is_refused_in_one_line_naming_the_file_and_the_field(
+    saved, tmp_path, case
+):
+    kind, field, value = case
+    path = tmp_path / f"{kind}.json"
+    path.write_text(json.dumps(with_edit(saved[kind], field, value)))
+    with pytest.raises(ValueError) as caught:
+        agents.load(path)
+    message = one_line(caught)
+    prefix = f"invalid learner file {str(path)!r}: "
+    assert message.startswith(prefix), message
+    detail = message[len(prefix):]
+    if field.startswith("params."):
+        # The constructor checks the hyperparameters: "params: invalid epsilon 2.0: ...".
+        assert "params" in detail and field.split(".")[1] in detail, message
+    else:
+        assert f"{field} " in detail or f"{field}:" in detail, message
+    assert len(message) < 400, message
+
+
+@pytest.mark.parametrize("kind", list(EDITS))
+def test_an_unedited_learner_file_loads(saved, tmp_path, kind):
+    path = tmp_path / f"{kind}.json"
+    path.write_text(json.dumps(saved[kind]))
+    assert agents.load(path).observation_shape == tuple(saved[kind]["observation_shape"])
+
+
+def test_a_tree_learner_file_from_before_action_features_loads(saved, tmp_path):
+    """Files written before action features had no action_columns (the committed
+    leaderboard's Corridor World policies): None, the plain rows."""
+    path = tmp_path / "older.json"
+    path.write_text(json.dumps(with_edit(saved["policyboost"], "state.action_columns", REMOVE)))
+    probe = np.linspace(-1, 11, 25)[:, None]
+    current = tmp_path / "current.json"
+    current.write_text(json.dumps(saved["policyboost"]))
+    assert np.array_equal(agents.load(path).behaviour_probabilities(probe),
+                          agents.load(current).behaviour_probabilities(probe))
+
+
+def test_the_n_actions_of_a_policyboost_file_must_be_its_models(saved, tmp_path):
+    path = tmp_path / "seven.json"
+    path.write_text(json.dumps(with_edit(saved["policyboost"], "state.n_actions", 7)))
+    with pytest.raises(ValueError) as caught:
+        agents.load(path)
+    assert one_line(caught) == (
+        f"invalid learner file {str(path)!r}: state.n_actions 7: expected 2, the actions "
+        "its state.model was fitted over (its action feature's categories 0..1)"
+    )
+
+
+def test_evaluating_a_learner_file_without_its_model_is_one_line(saved, tmp_path, capsys):
+    path = tmp_path / "no-model.json"
+    path.write_text(json.dumps(with_edit(saved["policyboost"], "state.model", REMOVE)))
+    assert pb_bench(["evaluate", CORRIDOR, "--agent", str(path), "--episodes", "2"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "Traceback" not in err, err
+    assert f"invalid learner file {str(path)!r}: state.model is missing" in err

@@ -1,0 +1,206 @@
+"""The learner file, format version 2: the JSON document ``Learner.save`` writes and
+``Learner.load`` reads, and the checked reading of its fields.
+
+    {"format_version": 2,
+     "learner": "policyboost",            # a name of agents.LEARNERS
+     "params": {...},                     # every hyperparameter (get_params)
+     "observation_shape": [1],            # of one observation of the env trained on
+     "state": {...}}                      # the learned state, the learner's own fields
+
+Every field is checked when the file is read, before a learner is built from it: the
+document's here (:func:`read_learner_document`), the hyperparameters by the learner's
+constructor, the state by the learner's ``_restore``, which reads it through
+:class:`Fields`: types, shapes, ranges, finite numbers, and its consistency with
+``params``, ``observation_shape`` and the numbers of actions. A problem is one
+``ValueError`` line naming the file and the field, dotted (``state.q.weights``), and
+what was expected; nothing is returned.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Callable, Sequence
+from typing import Any, TypeVar
+
+import numpy as np
+
+from pb_core.checks import is_int
+
+FORMAT_VERSION = 2
+KEYS = ("learner", "params", "observation_shape", "state")
+"""The keys of a learner file besides ``format_version``."""
+SHOWN = 60
+"""The longest value an error shows (a model text or a table is longer)."""
+
+T = TypeVar("T")
+
+
+def shown(value: Any) -> str:
+    """``repr(value)``, cut to :data:`SHOWN` characters."""
+    text = repr(value)
+    return text if len(text) <= SHOWN else f"{text[: SHOWN - 3]}..."
+
+
+def file_error(path: str | os.PathLike, detail: str) -> ValueError:
+    """The one-line error of a learner file: ``invalid learner file 'PATH': DETAIL``."""
+    return ValueError(f"invalid learner file {str(path)!r}: {detail}")
+
+
+def read_learner_document(path: str | os.PathLike) -> dict[str, Any]:
+    """The document of a learner file, its own fields checked (module docstring): a JSON
+    object of the format version, the learner's name, an object of ``params``, the
+    observation shape (a list of ints >= 1) and an object ``state``."""
+    try:
+        with open(path, encoding="utf-8") as stream:
+            document = json.load(stream)
+    except (json.JSONDecodeError, UnicodeDecodeError) as error:
+        raise file_error(path, f"not JSON ({error})") from None
+    if not isinstance(document, dict):
+        raise file_error(path, f"a JSON {type(document).__name__}: expected a JSON object")
+    for key in KEYS:
+        if key not in document:
+            raise file_error(path, f"{key} is missing: expected the keys {', '.join(KEYS)}")
+    unknown = sorted(set(document) - {"format_version", *KEYS})
+    if unknown:
+        raise file_error(
+            path, f"{unknown[0]}: not a field of a learner file (expected format_version, "
+            f"{', '.join(KEYS)})"
+        )
+    if "format_version" not in document:
+        raise file_error(path, f"format_version is missing: expected {FORMAT_VERSION}")
+    version = document["format_version"]
+    if version != FORMAT_VERSION or not is_int(version):
+        raise file_error(path, f"format_version {shown(version)}: expected {FORMAT_VERSION}")
+    if not isinstance(document["learner"], str):
+        raise file_error(
+            path, f"learner {shown(document['learner'])}: expected a learner's name"
+        )
+    shape = document["observation_shape"]
+    if not isinstance(shape, list) or not all(is_int(k) and k >= 1 for k in shape):
+        raise file_error(path, f"observation_shape {shown(shape)}: expected a list of ints >= 1")
+    for key in ("params", "state"):
+        if not isinstance(document[key], dict):
+            raise file_error(path, f"{key} {shown(document[key])}: expected a JSON object")
+    return document
+
+
+class Fields:
+    """One JSON object of a learner file (``state``, or one inside it), read field by
+    field, each read checked and every problem one line naming the file and the dotted
+    field (module docstring)."""
+
+    def __init__(
+        self, path: str | os.PathLike, name: str, values: Any,
+        keys: Sequence[str] | None = None,
+    ):
+        """``keys``: the fields the object holds and no other (:meth:`only`)."""
+        self.path, self.name = path, name
+        if not isinstance(values, dict):
+            raise file_error(path, f"{name} {shown(values)}: expected a JSON object")
+        self._values = values
+        if keys is not None:
+            self.only(keys)
+
+    def __contains__(self, key: str) -> bool:
+        return key in self._values
+
+    def only(self, keys: Sequence[str]) -> None:
+        """The error of a field that is not one of ``keys``."""
+        unknown = sorted(set(self._values) - set(keys))
+        if unknown:
+            raise self.fail(
+                unknown[0], f"{shown(self._values[unknown[0]])}: not a field here (expected "
+                f"{', '.join(keys)})"
+            )
+
+    def fail(self, key: str, problem: str) -> ValueError:
+        """The error of the field ``key``: ``NAME.KEY PROBLEM``."""
+        return file_error(self.path, f"{self.name}.{key} {problem}")
+
+    def error(self, detail: str) -> ValueError:
+        """An error of the file that is not one field's (two that disagree)."""
+        return file_error(self.path, detail)
+
+    def get(self, key: str) -> Any:
+        if key not in self._values:
+            raise self.fail(key, "is missing")
+        return self._values[key]
+
+    def object(self, key: str, keys: Sequence[str] | None = None) -> Fields:
+        """The JSON object in the field ``key`` (holding the fields ``keys``)."""
+        return Fields(self.path, f"{self.name}.{key}", self.get(key), keys)
+
+    def integer(self, key: str, low: int, high: int | None = None) -> int:
+        value = self.get(key)
+        if not is_int(value) or value < low or (high is not None and value > high):
+            bounds = f">= {low}" if high is None else f"in {low}..{high}"
+            raise self.fail(key, f"{shown(value)}: expected an int {bounds}")
+        return int(value)
+
+    def number(self, key: str, low: float, high: float, what: str) -> float:
+        """A finite number in ``(low, high]``; ``what`` says what it is."""
+        value = self.get(key)
+        if (
+            not isinstance(value, int | float) or isinstance(value, bool)
+            or not np.isfinite(value) or not low < value <= high
+        ):
+            raise self.fail(key, f"{shown(value)}: expected a number > {low} and <= {high}, {what}")
+        return float(value)
+
+    def text(self, key: str, what: str) -> str:
+        value = self.get(key)
+        if not isinstance(value, str):
+            raise self.fail(key, f"{shown(value)}: expected a string, {what}")
+        return value
+
+    def array(
+        self, key: str, shape: Sequence[int | str], what: str, integer: bool = False
+    ) -> np.ndarray:
+        """The nested list in ``key`` as a float64 array of finite numbers (int64 with
+        ``integer``) of ``shape``, whose named entries (``"n_actions"``) take any size >= 1.
+        ``what`` says what it holds."""
+        value = self.get(key)
+        kinds = "iu" if integer else "iuf"
+        try:
+            array = np.asarray(value)
+        except (TypeError, ValueError):
+            array = None
+        if array is None or array.dtype.kind not in kinds:
+            numbers = "ints" if integer else "numbers"
+            raise self.fail(key, f"{shown(value)}: expected {numbers}, {what}")
+        fits = array.ndim == len(shape) and all(
+            size == want if isinstance(want, int) else size >= 1
+            for size, want in zip(array.shape, shape, strict=False)
+        )
+        if not fits:
+            expected = "(" + ", ".join(map(str, shape)) + ("," if len(shape) == 1 else "") + ")"
+            raise self.fail(key, f"of shape {array.shape}: expected {expected}, {what}")
+        if not integer and not np.isfinite(array).all():
+            bad = array[~np.isfinite(array)][0]
+            raise self.fail(key, f"holds {bad}: expected finite numbers, {what}")
+        return array.astype(np.int64 if integer else np.float64)
+
+    def checked(self, key: str, read: Callable[[], T]) -> T:
+        """``read()``, a reading of the field ``key`` by other code (a model text's
+        parser), its ValueError the field's error."""
+        try:
+            return read()
+        except ValueError as error:
+            raise file_error(self.path, f"{self.name}.{key}: {error}") from None
+
+
+def read_box(state: Fields) -> tuple[np.ndarray, np.ndarray]:
+    """The action box of a continuous learner's state: ``action_low`` and
+    ``action_high``, finite, one of each per action dimension, high > low."""
+    low = state.array("action_low", ("k",), "the action box's lower bound per dimension")
+    high = state.array(
+        "action_high", (len(low),),
+        f"the action box's upper bound per dimension ({state.name}.action_low has {len(low)})",
+    )
+    if not (high > low).all():
+        raise state.fail(
+            "action_high", f"{high.tolist()}: expected above {state.name}.action_low "
+            f"{low.tolist()}"
+        )
+    return low, high
