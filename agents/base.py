@@ -256,19 +256,24 @@ class Learner(ABC):
         shape = self._trained(self.observation_shape)
         expected = ", ".join(["n", *map(str, shape)])
         try:
-            array = np.asarray(observations, dtype=np.float64)
+            array = np.asarray(observations)
         except (TypeError, ValueError):
-            shown = repr(observations)
-            shown = shown if len(shown) <= 60 else f"{shown[:57]}..."
+            array = None
+        if array is None or array.dtype.kind not in "biuf":
             raise ValueError(
-                f"invalid observations {shown}: expected an array of numbers of shape "
-                f"({expected})"
-            ) from None
+                f"invalid observations {shown(observations)}: expected an array of real "
+                f"numbers of shape ({expected})"
+            )
         if array.shape[1:] != shape or array.ndim != len(shape) + 1:
             raise ValueError(
                 f"invalid observations of shape {array.shape}: expected ({expected}), a batch "
                 "of the observations the learner was trained on"
             )
+        if not len(array):
+            raise ValueError(
+                f"invalid observations of shape {array.shape}: expected at least one"
+            )
+        array = array.astype(np.float64, copy=False)
         if not np.isfinite(array).all():
             not_finite = ~np.isfinite(array)
             row, value = int(np.argwhere(not_finite)[0][0]), array[not_finite][0]

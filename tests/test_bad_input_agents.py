@@ -57,13 +57,27 @@ def test_a_non_finite_observation_is_refused(corridor_learners, name, value):
         assert one_line(caught) == f"invalid observation {value} in row 2: expected finite numbers"
 
 
-def test_a_non_numeric_observation_is_refused(corridor_learners):
+@pytest.mark.parametrize(
+    ("observations", "shown"),
+    [([["left"]], "[['left']]"), (np.array([[1 + 2j]]), "array([[1.+2.j]])"),
+     ([[None]], "[[None]]"), ({"x": 1.0}, "{'x': 1.0}"), ([[1.0], [2.0, 3.0]], None)],
+)
+def test_an_observation_that_is_not_a_real_number_is_refused(
+    corridor_learners, observations, shown
+):
     with pytest.raises(ValueError) as caught:
-        corridor_learners["policyboost"].act([["left"]])
+        corridor_learners["policyboost"].act(observations)
     assert re.fullmatch(
-        r"invalid observations \[\['left'\]\]: expected an array of numbers of shape \(n, 1\)",
-        one_line(caught),
-    )
+        rf"invalid observations {re.escape(shown or repr(observations))}: expected an array "
+        r"of real numbers of shape \(n, 1\)", one_line(caught),
+    ), str(caught.value)
+
+
+@pytest.mark.parametrize("name", LEARNERS)
+def test_an_empty_batch_of_observations_is_refused(corridor_learners, name):
+    with pytest.raises(ValueError) as caught:
+        corridor_learners[name].act(np.zeros((0, 1)))
+    assert one_line(caught) == "invalid observations of shape (0, 1): expected at least one"
 
 
 def test_a_refused_observation_leaves_the_evaluation_stream_untouched():
