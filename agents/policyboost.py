@@ -128,7 +128,7 @@ import numpy as np
 from agents.policies import SAMPLINGS, GibbsFamily, softmax
 from agents.pools import BestPool, ReservoirPool
 from agents.potential import TreePotential, VectorTreePotential
-from agents.spaces import check_demonstrations
+from agents.spaces import check_demonstrations, check_trajectories
 from agents.tree_policy import TreePolicyLearner, check_action_features
 from pb_core.checks import check_choice, check_number, check_positive_int
 from pb_core.trajectory import Trajectory
@@ -305,11 +305,7 @@ class PolicyBoost(TreePolicyLearner):
         self.prune_fraction = check_number("prune_fraction", prune_fraction, 0.0, 0.9)
         self.num_threads = check_positive_int("num_threads", num_threads)
         self.action_features = check_action_features(action_features)
-        self.demonstrations = list(demonstrations or [])
-        if not all(isinstance(d, Trajectory) for d in self.demonstrations):
-            raise ValueError(
-                "invalid demonstrations: expected a list of pb_core.trajectory.Trajectory"
-            )
+        self.demonstrations = check_trajectories(demonstrations)
         self.sampling = check_choice("sampling", sampling, SAMPLINGS)
         self.family = GibbsFamily(self.epsilon, self.sampling)
         self.potential: TreePotential | VectorTreePotential | None = None

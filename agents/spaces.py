@@ -48,6 +48,26 @@ def is_discrete_from_zero(space: spaces.Space) -> bool:
     return isinstance(space, spaces.Discrete) and int(space.start) == 0
 
 
+def check_trajectories(demonstrations: Any) -> list[Trajectory]:
+    """``demonstrations`` as a list: None (none) or a list or tuple of
+    :class:`~pb_core.trajectory.Trajectory`; what they fit is checked against the env
+    (:func:`check_demonstrations`)."""
+    if demonstrations is None:
+        return []
+    if not isinstance(demonstrations, list | tuple):
+        raise ValueError(
+            f"invalid demonstrations of type {type(demonstrations).__name__}: expected a list "
+            "of pb_core.trajectory.Trajectory"
+        )
+    for index, demonstration in enumerate(demonstrations):
+        if not isinstance(demonstration, Trajectory):
+            raise ValueError(
+                f"invalid demonstrations[{index}] of type {type(demonstration).__name__}: "
+                "expected a pb_core.trajectory.Trajectory"
+            )
+    return list(demonstrations)
+
+
 def check_demonstrations(demonstrations: list[Trajectory], env: Any) -> None:
     """The one-line error unless every demonstration is an episode of ``env``'s kind:
     states of its observation shape, finite; actions of its action space; one reward

@@ -345,6 +345,24 @@ def test_a_demonstration_that_does_not_fit_the_env_is_refused(
     demonstrations_refused([first, edited(second, **change(second))], CORRIDOR, pattern)
 
 
+@pytest.mark.parametrize(
+    ("value", "message"),
+    [("corridor", "invalid demonstrations of type Trajectory: expected a list of "
+                  "pb_core.trajectory.Trajectory"),
+     ("abc", "invalid demonstrations of type str: expected a list of "
+             "pb_core.trajectory.Trajectory"),
+     ([1], "invalid demonstrations[0] of type int: expected a pb_core.trajectory.Trajectory")],
+)
+def test_demonstrations_that_are_not_a_list_of_trajectories_are_refused(
+    corridor_demonstrations, value, message
+):
+    if value == "corridor":
+        value = corridor_demonstrations[0]
+    with pytest.raises(ValueError) as caught:
+        agents.make("policyboost", demonstrations=value)
+    assert one_line(caught) == message
+
+
 def test_continuous_demonstrations_must_be_actions_in_the_box():
     env = make_vector_env(HELICOPTER, 1)
     rng = np.random.default_rng(0)
