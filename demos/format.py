@@ -326,6 +326,8 @@ def _load_arrays(path: Path, where: str) -> dict[str, np.ndarray]:
     """The arrays of a ``.npz`` file. What is not a zip archive is refused by its first
     bytes, as ``numpy.load`` tells them apart: it would read a ``.npy`` file as one array
     and try anything else as a pickle."""
+    if path.is_dir():
+        raise DemoFileError(where, None, "path", "a directory: expected a .npz file")
     if not path.is_file():
         raise DemoFileError(where, None, "path", "no such file")
     try:

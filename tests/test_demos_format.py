@@ -158,6 +158,8 @@ def test_a_file_that_is_not_a_npz_archive_is_rejected_saying_what_it_is(tmp_path
                        r"not a readable \.npz file \(not a zip archive: expected a \.npz "
                        r"archive of arrays, as numpy\.savez writes\)$")
     assert "pickle" not in message
+    (tmp_path / "folder.npz").mkdir()
+    rejected(tmp_path / "folder.npz", "path", None, r"a directory: expected a \.npz file$")
 
 
 def test_a_wrong_format_version_is_rejected(corridor_file, tmp_path):
