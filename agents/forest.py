@@ -355,6 +355,9 @@ def _parse_tree(index: int, block: str, n_features: int) -> _Tree:
     if fields.get("is_linear", "0") != "0":
         raise _invalid(f"tree {index} is_linear={fields['is_linear']}, expected 0")
     leaf_value = _numbers(fields, "leaf_value", num_leaves, np.float64, index)
+    if not np.isfinite(leaf_value).all():
+        bad = leaf_value[~np.isfinite(leaf_value)][0]
+        raise _invalid(f"tree {index} leaf_value holds {bad}, expected finite numbers")
     if num_leaves == 1:  # LightGBM reads nothing else of a one-leaf tree
         none = np.zeros(0, dtype=np.int64)
         return _Tree(

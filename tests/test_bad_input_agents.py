@@ -437,6 +437,7 @@ TREE_DISCRETE_EDITS = [
     ("state.model", REMOVE), ("state.model", 5), ("state.model", "not a model"),
     ("state.model", lambda m: m.replace("max_feature_idx=1", "max_feature_idx=2")),
     ("state.model", lambda m: m.replace("-1:0:1", "-1:0:1:2")),
+    ("state.model", lambda m: re.sub(r"leaf_value=\S+", "leaf_value=nan", m, count=1)),
 ]
 EDITS = {
     "policyboost": [

@@ -343,6 +343,14 @@ MALFORMED = {
         "2 leaf_value values",
     ),
     "bad number": (lambda text: swap_token(text, "threshold", "x"), "threshold=.*expected numbers"),
+    "nan leaf": (
+        lambda text: swap_token(text, "leaf_value", "nan", 2),
+        r"tree 0 leaf_value holds nan, expected finite numbers",
+    ),
+    "infinite leaf": (
+        lambda text: swap_token(text, "leaf_value", "-inf", 1),
+        r"tree 0 leaf_value holds -inf, expected finite numbers",
+    ),
     "cycle": (lambda text: swap_token(text, "left_child", "0"), "do not form a tree of 5 leaves"),
     "feature": (lambda text: swap_token(text, "split_feature", "3"), r"outside \[0, 3\)"),
     "category set": (spoil_category_set, r"categorical threshold outside \[0, num_cat=1\)"),
