@@ -108,7 +108,12 @@ def check_demonstrations(demonstrations: list[Trajectory], env: Any) -> None:
 
 
 def _check_finite(where: str, name: str, values: np.ndarray) -> None:
-    values = np.asarray(values, dtype=np.float64)
+    """Numbers, finite (integers are: a uint8 image is not copied into floats)."""
+    values = np.asarray(values)
+    if values.dtype.kind not in "biuf":
+        raise ValueError(f"{where} {name}s of dtype {values.dtype}: expected numbers")
+    if values.dtype.kind != "f":
+        return
     finite = np.isfinite(values)
     if not finite.all():
         step = int(np.argwhere(~finite)[0][0])

@@ -319,6 +319,8 @@ def test_corridor_demonstrations_are_refused_by_a_mountain_car_learner(
          r"actions of the env's Discrete\(2\)"),
         (lambda t: {"states": np.where(np.arange(t.length)[:, None] == 2, np.nan, t.states)},
          r"invalid demonstrations\[1\]: state nan at step 2: expected finite numbers"),
+        (lambda t: {"states": t.states.astype(str)},
+         r"invalid demonstrations\[1\]: states of dtype <U\d+: expected numbers"),
         (lambda t: {"rewards": np.where(np.arange(t.length) == 4, np.inf, t.rewards)},
          r"invalid demonstrations\[1\]: reward inf at step 4: expected finite numbers"),
         (lambda t: {"rewards": t.rewards[:-1]},
