@@ -265,6 +265,24 @@ class Forest:
         return scores
 
 
+def model_feature_infos(text: str) -> list[str]:
+    """The ``feature_infos`` of a LightGBM model text's header, one entry per feature, as
+    LightGBM wrote them from the data of the model's first fit: ``[min:max]`` of a
+    numerical feature, ``-1:c:c:...`` of a categorical one (its NaN bin, then the
+    categories it kept, most frequent first; a category seen fewer than
+    ``min_data_in_bin`` (3) times, after the two most frequent, is left out), ``none`` for
+    a feature of one value."""
+    header, n_features, _ = _split_model_text(text)
+    fields = dict(line.split("=", 1) for line in header.splitlines() if "=" in line)
+    infos = fields.get("feature_infos", "").split()
+    if len(infos) != n_features:
+        raise _invalid(
+            f"feature_infos has {len(infos)} entries, expected {n_features} "
+            "(max_feature_idx + 1)"
+        )
+    return infos
+
+
 def _invalid(reason: str) -> ValueError:
     return ValueError(f"invalid LightGBM model text: {reason}")
 
@@ -337,6 +355,9 @@ def _parse_tree(index: int, block: str, n_features: int) -> _Tree:
     if fields.get("is_linear", "0") != "0":
         raise _invalid(f"tree {index} is_linear={fields['is_linear']}, expected 0")
     leaf_value = _numbers(fields, "leaf_value", num_leaves, np.float64, index)
+    if not np.isfinite(leaf_value).all():
+        bad = leaf_value[~np.isfinite(leaf_value)][0]
+        raise _invalid(f"tree {index} leaf_value holds {bad}, expected finite numbers")
     if num_leaves == 1:  # LightGBM reads nothing else of a one-leaf tree
         none = np.zeros(0, dtype=np.int64)
         return _Tree(

@@ -51,10 +51,11 @@ import time
 from typing import Any, ClassVar
 
 import numpy as np
-from gymnasium import spaces
 
 from agents.base import BatchLearner
+from agents.learner_file import Fields, read_box
 from agents.policies import GaussianFamily, GibbsFamily, is_bounded_vector_box, softmax
+from agents.spaces import check_box_observations, is_discrete_from_zero
 from pb_core.checks import check_number, check_positive_int
 from pb_core.trajectory import Trajectory
 
@@ -178,6 +179,32 @@ class Reinforce(BatchLearner):
 
     # ----- learning ----------------------------------------------------------------
 
+    def _check_env(self, env: Any) -> None:
+        """Linear Gaussian REINFORCE takes a Box of observations (any shape, flattened)
+        and a bounded one-dimensional Box of actions; tabular REINFORCE takes
+        ``Discrete(n)`` actions from 0 and a grid's one-dimensional, bounded Box of
+        observations of at most :data:`MAX_TABLE_ENTRIES` cells × actions."""
+        super()._check_env(env)
+        action_space = env.single_action_space
+        if is_bounded_vector_box(action_space):
+            return
+        if not is_discrete_from_zero(action_space):
+            raise ValueError(
+                f"invalid env action space {action_space} for {self.name}: expected "
+                "Discrete(n) from 0 (tabular REINFORCE) or a bounded one-dimensional Box "
+                "(linear Gaussian REINFORCE)"
+            )
+        space = env.single_observation_space
+        check_box_observations(space, self.name, "its grid")
+        n_actions = int(action_space.n)
+        entries = self.bins ** len(space.low) * n_actions
+        if entries > MAX_TABLE_ENTRIES:
+            raise ValueError(
+                f"invalid env for tabular REINFORCE: {self.bins} bins over "
+                f"{len(space.low)} observation dimensions and {n_actions} actions "
+                f"make {entries:.3g} table entries, expected at most {MAX_TABLE_ENTRIES:,}"
+            )
+
     def _start(self, env: Any, rngs: list[np.random.Generator]) -> None:
         action_space = env.single_action_space
         if is_bounded_vector_box(action_space):
@@ -186,24 +213,9 @@ class Reinforce(BatchLearner):
                 (action_space.shape[0], int(np.prod(env.single_observation_space.shape)) + 1)
             )
             return
-        if not isinstance(action_space, spaces.Discrete):
-            raise ValueError(
-                f"invalid env action space {action_space}: expected Discrete(n) (tabular "
-                "REINFORCE) or a bounded one-dimensional Box (linear Gaussian REINFORCE)"
-            )
         space = env.single_observation_space
-        if not isinstance(space, spaces.Box):
-            raise ValueError(f"invalid env observation space {space}: a grid needs a Box")
-        n_actions = int(env.single_action_space.n)
-        entries = self.bins ** int(np.prod(space.shape)) * n_actions
-        if entries > MAX_TABLE_ENTRIES:
-            raise ValueError(
-                f"invalid env for tabular REINFORCE: {self.bins} bins over "
-                f"{int(np.prod(space.shape))} observation dimensions and {n_actions} actions "
-                f"make {entries:.3g} table entries, expected at most {MAX_TABLE_ENTRIES:,}"
-            )
         self.grid = Grid(space.low, space.high, self.bins)
-        self.preferences = np.zeros((self.grid.n_cells, n_actions))
+        self.preferences = np.zeros((self.grid.n_cells, int(action_space.n)))
 
     def _linear_policy(self, low: np.ndarray, high: np.ndarray) -> None:
         self.grid = None
@@ -244,26 +256,37 @@ class Reinforce(BatchLearner):
             "preferences": self.preferences.tolist(),
         }
 
-    def _restore(self, state: dict[str, Any]) -> None:
-        if "weights" in state:
-            self._linear_policy(
-                np.array(state["action_low"], dtype=np.float64),
-                np.array(state["action_high"], dtype=np.float64),
+    def _restore(self, state: Fields) -> None:
+        """The saved policy (:meth:`_state`), its every field checked: the action box and
+        W over the observation's features (continuous actions), or the grid's bounds and
+        its table of a row per cell (discrete)."""
+        shape = list(self.observation_shape)
+        width = int(np.prod(shape))
+        if "weights" in state or "action_low" in state:
+            state.only(("action_low", "action_high", "weights"))
+            low, high = read_box(state)
+            self.weights = state.array(
+                "weights", (len(low), width + 1),
+                f"a row per action dimension of {state.name}.action_low, of a weight per "
+                f"value of observation_shape {shape} and a constant",
             )
-            weights = np.asarray(state["weights"], dtype=np.float64)
-            if weights.shape != (len(self.family.low), int(np.prod(self.observation_shape)) + 1):
-                raise ValueError(
-                    f"invalid REINFORCE state: weights of shape {weights.shape}, expected "
-                    f"({len(self.family.low)}, {int(np.prod(self.observation_shape)) + 1})"
-                )
-            self.weights = weights
+            self._linear_policy(low, high)
             return
-        self.grid = Grid(state["low"], state["high"], self.bins)
-        preferences = np.asarray(state["preferences"], dtype=np.float64)
-        if preferences.ndim != 2 or len(preferences) != self.grid.n_cells:
-            raise ValueError(
-                f"invalid REINFORCE state: preferences of shape {preferences.shape}, "
-                f"expected ({self.grid.n_cells}, n_actions)"
+        state.only(("low", "high", "preferences"))
+        if len(shape) != 1:
+            raise state.error(
+                f"observation_shape {shape}: expected one dimension, the vector a grid is over"
             )
-        self.preferences = preferences
-
+        bounds = f"per value of observation_shape {shape}"
+        low = state.array("low", (width,), f"the grid's lower bound {bounds}")
+        high = state.array("high", (width,), f"the grid's upper bound {bounds}")
+        if not (high > low).all():
+            raise state.fail(
+                "high", f"{high.tolist()}: expected above {state.name}.low {low.tolist()}"
+            )
+        self.grid = Grid(low, high, self.bins)
+        self.preferences = state.array(
+            "preferences", (self.grid.n_cells, "n_actions"),
+            f"a row of preferences per cell of the grid (params.bins {self.bins} per value of "
+            f"observation_shape {shape})",
+        )
