@@ -20,7 +20,7 @@ read back and replayed (:func:`demos.load`) before the recorder reports success.
 is recorded tick by tick (``decision="tick"``); :func:`demos.load` cuts the recording
 into junction steps when asked.
 
-``--out`` must end in ``.npz``, in a directory that exists and can be written, checked
+``--out`` must end in ``.npz``, in a directory that can be written (or created), checked
 before the window opens (:func:`pb_core.files.check_output_path`); an existing file is
 refused unless ``--overwrite``.
 """
