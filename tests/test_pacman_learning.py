@@ -43,19 +43,29 @@ def test_pool_best_starts_with_the_demos_and_keeps_the_best_trajectories(shipped
 @pytest.mark.slow
 def test_the_demonstrations_shape_the_policy(shipped):
     """After 4 iterations with the demos in Pool_best, the greedy policy takes the demos'
-    move at their junctions clearly more often than without them (chance: about 1/4)."""
+    move at their junctions clearly more often than without them. Ties between moves of
+    maximal preference are broken uniformly at random (``protocol.md``), so chance is
+    1/5: measured, 0.30 with the demos and 0.20 without, where every state is still a
+    tie; at the 10% of the states where the demos' policy has decided (no tie), it takes
+    their move 70% of the time. (Under the old first-maximiser rule chance was the share
+    of UP among the demos' moves, 0.26, and the same policies scored 0.34 and 0.26.)"""
     states = np.concatenate([t.states for t in shipped])
     moves = np.concatenate([t.actions for t in shipped])
+    tie_uniforms = np.random.default_rng(0).random(len(states))
 
     def agreement(with_demos):
         params = {"demonstrations": shipped} if with_demos else {}
         learner = agents.make("policyboost", n_trajectories=10, **params)
         learner.learn(_junction_env(10), 4, seed=0)
-        return float(np.mean(learner.act(states, deterministic=True) == moves))
+        actions, tied = learner.greedy(states, tie_uniforms)
+        agrees = actions == moves
+        return float(agrees.mean()), float(agrees[~tied].mean()) if (~tied).any() else None
 
-    with_demos, without = agreement(True), agreement(False)
-    assert with_demos > 0.32
+    (with_demos, decided), (without, _) = agreement(True), agreement(False)
+    chance = 1 / 5
+    assert with_demos > 1.25 * chance
     assert with_demos > without + 0.05
+    assert decided is not None and decided > 0.5
 
 
 @pytest.mark.slow
