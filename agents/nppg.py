@@ -1,7 +1,7 @@
 """NPPG, non-parametric policy gradient (Kersting & Driessens 2008; paper section 2.3).
 
 The policy is g(Ψ(s, ·)) for a potential Ψ = Σ_t η_t h_t of LightGBM regression trees,
-the same merged potential as PolicyBoost's (:mod:`agents.potential`), from Ψ0 = 0. It
+the same merged potential as PolicyBoost's (:mod:`agents.trees.potential`), from Ψ0 = 0. It
 differs from PolicyBoost in its gradient: the policy gradient theorem's
 
     ∇_Ψ ρ(π_Ψ) = ∫ d^π(s) Σ_a Q^π(s, a) ∇_Ψ π_Ψ(a|s) ds        (section 2.3)
@@ -42,8 +42,8 @@ from typing import Any, ClassVar
 import numpy as np
 
 from agents.policies import SAMPLINGS, DifferentiableFamily, GibbsFamily
-from agents.potential import TreePotential, VectorTreePotential
 from agents.tree_policy import TreePolicyLearner, check_action_features
+from agents.trees.potential import TreePotential, VectorTreePotential
 from pb_core.checks import check_choice, check_number, check_positive_int
 from pb_core.trajectory import Trajectory
 
@@ -92,7 +92,7 @@ class NPPG(TreePolicyLearner):
       give examples;
     - ``n_trajectories`` m (50), sampled per iteration;
     - ``tree_depth`` (100), ``min_leaf_fraction`` (0.005), ``prune_fraction`` (0),
-      ``num_threads`` (1): the trees, with PolicyBoost's defaults (:mod:`agents.potential`);
+      ``num_threads`` (1): the trees, with PolicyBoost's defaults (:mod:`agents.trees.potential`);
     - ``action_features`` (None): as PolicyBoost's (:mod:`agents.tree_policy`).
     """
 

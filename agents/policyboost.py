@@ -2,7 +2,7 @@
 actions.
 
 Over discrete actions the policy is a Gibbs (softmax) distribution over a potential
-Ψ(s, ·) that is an additive model of LightGBM regression trees (:mod:`agents.potential`),
+Ψ(s, ·) that is an additive model of LightGBM regression trees (:mod:`agents.trees.potential`),
 with ε-greedy exploration:
 
     π(a|s) = exp Ψ(s, a) / Σ_b exp Ψ(s, b),      β(a|s) = (1 - ε)·π(a|s) + ε/|A|
@@ -127,9 +127,9 @@ import numpy as np
 
 from agents.policies import SAMPLINGS, GibbsFamily, softmax
 from agents.pools import BestPool, ReservoirPool
-from agents.potential import TreePotential, VectorTreePotential
 from agents.spaces import check_demonstrations, check_trajectories
 from agents.tree_policy import TreePolicyLearner, check_action_features
+from agents.trees.potential import TreePotential, VectorTreePotential
 from pb_core.checks import check_choice, check_number, check_positive_int
 from pb_core.trajectory import Trajectory
 
@@ -247,7 +247,7 @@ class PolicyBoost(TreePolicyLearner):
       :mod:`agents.tree_policy` for continuous actions);
     - ``width`` σ > 0, the Gaussian width of continuous actions (the paper's δ = 0.05,
       section 4.3; unused for discrete actions);
-    - ``tree_depth``, LightGBM's ``max_depth`` (see :mod:`agents.potential`);
+    - ``tree_depth``, LightGBM's ``max_depth`` (see :mod:`agents.trees.potential`);
     - ``pool_best`` b and ``pool_uniform`` u, the pool sizes (>= 0);
     - ``n_trajectories`` m (>= 1), trajectories sampled per iteration;
     - ``objective``: ``"centralised"`` (Eq. 6, the paper) or ``"ranking"`` (the authors'
@@ -257,13 +257,13 @@ class PolicyBoost(TreePolicyLearner):
     - ``label_scaling``: ``"max_abs"`` (the authors' code: by the iteration's largest
       label), ``"running_max"`` (by the run's largest label so far) or ``"none"``;
     - ``min_leaf_fraction``: the smallest leaf of a tree, as a fraction of the training
-      examples (see :mod:`agents.potential`; the paper does not state one), or ``"auto"``
+      examples (see :mod:`agents.trees.potential`; the paper does not state one), or ``"auto"``
       (the default): the policy family's, :data:`AUTO_MIN_LEAF_FRACTIONS`, 0.002 for the
       Gibbs policy over discrete actions and 0.25 for the Gaussian over a ``Box``, whose
       labels are noisy example by example (``agents/configs/policyboost.toml``), so that
       one configuration serves every env;
     - ``prune_fraction`` in [0, 0.9]: the share of each tree's examples held out for
-      reduced-error pruning (:mod:`agents.pruning`; 0: no pruning; the authors' WEKA
+      reduced-error pruning (:mod:`agents.trees.pruning`; 0: no pruning; the authors' WEKA
       REPTrees held out a third);
     - ``action_features``: None, ``"env"`` or one list of state columns per action, the
       block of features about that action (:mod:`agents.tree_policy`; None: the rows are

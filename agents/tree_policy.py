@@ -1,13 +1,13 @@
 """The policy half that PolicyBoost and NPPG share: a policy family over a tree potential.
 
 Discrete actions (paper, section 2.3): a Gibbs policy over Ψ(s, ·), a
-:class:`~agents.potential.TreePotential` (one model over the state and the action),
+:class:`~agents.trees.potential.TreePotential` (one model over the state and the action),
 with ε-greedy exploration,
 
     π(a|s) = exp Ψ(s, a) / Σ_b exp Ψ(s, b),          β(a|s) = (1 - ε)·π(a|s) + ε/|A|.
 
 Continuous actions (a one-dimensional ``Box``, the helicopter's four controls): a
-Gaussian of width σ around Ψ(s) in R^k, a :class:`~agents.potential.VectorTreePotential`
+Gaussian of width σ around Ψ(s) in R^k, a :class:`~agents.trees.potential.VectorTreePotential`
 (one forest per action dimension: the paper's "four policy functions simultaneously,
 each for an input", section 4.3), with ε-greedy exploration uniform in the box,
 
@@ -31,7 +31,7 @@ Action features (discrete actions), ``action_features``: ``None`` (the rows are 
 state and the action), ``"env"`` (the blocks the env names in its
 ``metadata["action_features"]``, as Ms. Pac-Man's ``obs_type="features"`` does; an env
 that names none is refused when ``learn`` starts) or an explicit list of one list of
-column indices per action (:mod:`agents.potential`). The resolved columns are saved
+column indices per action (:mod:`agents.trees.potential`). The resolved columns are saved
 with the model.
 """
 
@@ -43,11 +43,11 @@ import numpy as np
 from gymnasium import spaces
 
 from agents.base import BatchLearner
-from agents.forest import model_feature_infos
 from agents.learner_file import Fields, read_box, shown
 from agents.policies import GaussianFamily, GibbsFamily, PolicyFamily, is_bounded_vector_box
-from agents.potential import TreePotential, VectorTreePotential, action_feature_columns
 from agents.spaces import is_discrete_from_zero
+from agents.trees.model_text import model_feature_infos
+from agents.trees.potential import TreePotential, VectorTreePotential, action_feature_columns
 
 
 class TreePolicyLearner(BatchLearner):
@@ -270,7 +270,7 @@ def check_action_categories(state: Fields, info: str, n_actions: int) -> None:
 
     Its first tree was fitted to trajectories of Ψ0, a constant potential under which
     every action is equally likely, so the categories of the action feature that LightGBM
-    kept from that data (:func:`agents.forest.model_feature_infos`) go up to the last
+    kept from that data (:func:`agents.trees.model_text.model_feature_infos`) go up to the last
     action (``none``: the feature took one value, which says nothing of the count).
     """
     if info == "none":

@@ -1,6 +1,6 @@
 """Ψ's evaluation and growth: the compiled forest against LightGBM, in the same run.
 
-The trees are fitted as ``agents.potential.TreePotential`` fits them (its
+The trees are fitted as ``agents.trees.potential.TreePotential`` fits them (its
 ``tree_params``: one round, depth 100, smallest leaf 0.5 % of the examples, so at most
 200 leaves), one ``lgb.train`` per tree on 20,000 examples of 4 state features and 3
 actions, with labels that depend on the state and the action plus noise.
@@ -28,8 +28,8 @@ import time
 import lightgbm as lgb
 import numpy as np
 
-from agents.forest import Forest
-from agents.potential import TreePotential
+from agents.trees.forest import Forest
+from agents.trees.potential import TreePotential
 
 N_EXAMPLES = 20_000
 N_STATE_FEATURES = 4

@@ -12,7 +12,7 @@ The learners run on ``PacMan-PB-v0`` with the paper's features, ``decision="junc
   step an example (a game has no burn-in from a start distribution);
 - ``policyboost_af``, ``policyboost_demo_af``: the first two with
   ``action_features="env"``, the trees' rows led by each move's own block of features
-  (:mod:`agents.potential`).
+  (:mod:`agents.trees.potential`).
 
 Each runs for ``--seeds`` seeds, up to ``--iterations`` iterations or until the run has
 used ``--minutes`` of wall time (the issue: "as many iterations as fit in about 20

@@ -41,10 +41,11 @@ Corridor World goals in the median, and Mountain Car's in one of two rebuilds
 Part 3, policy evaluation cost: Ψ for 50 states × all actions against the number of
 trees of the final potential.
 
-Part 4, LightGBM's floor: one fit as the learner makes it (:func:`agents.potential.fit_one_tree`
-with the default configuration's tree settings, no pruning) on random rows of each env's
-width, the median of 20, and 100 such fits against the 10x goal's whole budget (the
-Java run's seconds / 10, Part 1's): the part of the goal that no sampler can buy back.
+Part 4, LightGBM's floor: one fit as the learner makes it
+(:func:`agents.trees.potential.fit_one_tree` with the default configuration's tree
+settings, no pruning) on random rows of each env's width, the median of 20, and 100 such
+fits against the 10x goal's whole budget (the Java run's seconds / 10, Part 1's): the
+part of the goal that no sampler can buy back.
 
     python benchmarks/policyboost_speed.py [--seeds 5] [--repeats 3]
         [--configs paper authors default] [--java CMD]
@@ -64,7 +65,7 @@ from gymnasium.vector import AutoresetMode
 import agents
 import pb_envs  # noqa: F401  (registers the env ids)
 from agents.configs import available
-from agents.potential import TreePotential, fit_one_tree
+from agents.trees.potential import TreePotential, fit_one_tree
 
 EXPERIMENTS = {  # env id: (m, seconds of the authors' Java + WEKA run on this kind of machine)
     "MountainCar-PB-v0": (50, 61.3),

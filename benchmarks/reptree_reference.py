@@ -1,13 +1,13 @@
 """The ``authors`` configuration with WEKA's own REPTree as its tree learner, next to the
-same configuration on LightGBM: is :mod:`agents.potential`'s emulation of the authors'
+same configuration on LightGBM: is :mod:`agents.trees.potential`'s emulation of the authors'
 trees (LightGBM leaves of 0.1% of the examples, reduced-error pruning on a held-out third,
-:mod:`agents.pruning`) as good as the trees it emulates?
+:mod:`agents.trees.pruning`) as good as the trees it emulates?
 
 The authors fitted every h_t with WEKA's ``REPTree`` at its defaults and depth 100 (at
 least 2 examples per leaf, no split below 0.001 of the root's variance, three folds: grown
 on two, reduced-error pruned on the third, backfitted on all), the action a nominal
 attribute. ``benchmarks/java/RepTreeForest.java`` holds such a forest in a Java process;
-:class:`WekaPotential` puts it where :class:`agents.potential.TreePotential` would be,
+:class:`WekaPotential` puts it where :class:`agents.trees.potential.TreePotential` would be,
 and everything else (sampler, labels, pools, scaling) is the learner's own. REPTree draws
 its folds with WEKA's default seed, 1, as the authors' code did; the configuration's
 ``min_leaf_fraction`` and ``prune_fraction`` do not apply to it.
@@ -48,7 +48,7 @@ CURVE = (5, 10, 15, 20)
 
 class WekaPotential:
     """Ψ(s, a) = Ψ0 + Σ_t h_t(s, a) over WEKA REPTrees held by a ``RepTreeForest`` process
-    (module docstring); the calls of :class:`agents.potential.TreePotential` that
+    (module docstring); the calls of :class:`agents.trees.potential.TreePotential` that
     PolicyBoost makes."""
 
     def __init__(self, n_actions: int, initial_value: float, classpath: str):

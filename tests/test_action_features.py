@@ -1,5 +1,5 @@
 """Action features: each action's block of state columns prepended to the tree rows
-(``agents.potential``, ``agents.tree_policy``), and Ms. Pac-Man's declaration of them."""
+(``agents.trees.potential``, ``agents.tree_policy``), and Ms. Pac-Man's declaration of them."""
 
 import json
 
@@ -11,7 +11,7 @@ from gymnasium.vector import AutoresetMode
 
 import agents
 import pb_envs
-from agents.potential import TreePotential, action_feature_columns
+from agents.trees.potential import TreePotential, action_feature_columns
 from pb_envs.pacman.observations import ACTION_FEATURES
 
 BLOCKS = [[0, 1], [2, 3], []]

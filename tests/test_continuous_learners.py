@@ -12,8 +12,8 @@ import pb_envs
 from agents.nppg import nppg_examples
 from agents.policies import GaussianFamily
 from agents.policyboost import PolicyBoost, _Sample, centralised_labels, ranking_labels
-from agents.potential import VectorTreePotential
 from agents.reinforce import Reinforce, linear_features, linear_gaussian_update
+from agents.trees.potential import VectorTreePotential
 from pb_core.scoring import HOVERING_STEPS
 from pb_core.trajectory import Trajectory
 

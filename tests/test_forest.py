@@ -14,7 +14,8 @@ import lightgbm as lgb
 import numpy as np
 import pytest
 
-from agents.forest import ZERO_THRESHOLD, Forest
+from agents.trees.forest import Forest
+from agents.trees.model_text import ZERO_THRESHOLD, parse_model, split_model
 
 SEEDS = (0, 1, 2, 3)
 N_EXAMPLES = 1500
@@ -228,6 +229,39 @@ def test_multi_round_booster_appends_all_its_trees():
     assert np.array_equal(forest.predict(rows, 0, 6), once)
     assert np.array_equal(forest.predict(rows, 6), once)
     assert np.array_equal(forest.predict(rows, 2, 5), lightgbm_raw(booster, rows, 2, 5))
+
+
+def dumped_tree(node: dict, leaves: dict, nodes: dict) -> int:
+    """Walk LightGBM's JSON dump of a tree from ``node``, filling ``leaves`` (index:
+    value) and ``nodes`` (index: feature, left, right); the node's index as the model
+    text numbers it (~leaf for a leaf)."""
+    if "split_index" not in node:  # a leaf (a one-leaf tree's has no leaf_index)
+        leaves[node.get("leaf_index", 0)] = node["leaf_value"]
+        return ~node.get("leaf_index", 0)
+    nodes[node["split_index"]] = (
+        node["split_feature"],
+        dumped_tree(node["left_child"], leaves, nodes),
+        dumped_tree(node["right_child"], leaves, nodes),
+    )
+    return node["split_index"]
+
+
+def test_the_public_parser_reads_what_lightgbm_dumps(grown):
+    """parse_model's trees are LightGBM's own (its JSON dump of the same model): the
+    leaves, each node's feature and children, and the header's feature count."""
+    text = grown.merged().model_to_string()
+    model = parse_model(text)
+    dump = grown.merged().dump_model()
+    assert model.n_features == dump["max_feature_idx"] + 1 == grown.n_state_features + 1
+    assert [tree.text for tree in model.trees] == split_model(text).blocks
+    assert len(model.trees) == len(dump["tree_info"]) == grown.forest.n_trees
+    for tree, info in zip(model.trees, dump["tree_info"], strict=True):
+        leaves, nodes = {}, {}
+        dumped_tree(info["tree_structure"], leaves, nodes)
+        assert tree.leaf_value.tolist() == [leaves[k] for k in range(len(leaves))]
+        assert [tuple(map(int, n)) for n in zip(
+            tree.split_feature, tree.left_child, tree.right_child, strict=True
+        )] == [nodes[k] for k in range(len(nodes))]
 
 
 def one_split_text(threshold: float, decision_type: int) -> str:

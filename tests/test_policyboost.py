@@ -11,7 +11,7 @@ import pb_envs  # noqa: F401  (registers the env ids)
 from agents.policies import GibbsFamily
 from agents.policyboost import PolicyBoost, centralised_labels, ranking_labels
 from agents.pools import BestPool, ReservoirPool
-from agents.potential import DEDUPLICATE_FROM, TreePotential, VectorTreePotential, unique_rows
+from agents.trees.potential import DEDUPLICATE_FROM, TreePotential, VectorTreePotential, unique_rows
 from pb_core.trajectory import Trajectory
 
 

@@ -15,8 +15,14 @@ import lightgbm as lgb
 import numpy as np
 import pytest
 
-from agents.forest import Forest, _parse_tree, _split_model_text
-from agents.pruning import _leaves_of_rows, _pairwise_sum, backfit_model_text, prune_model_text
+from agents.trees.forest import Forest
+from agents.trees.model_text import parse_tree, split_model
+from agents.trees.pruning import (
+    _leaves_of_rows,
+    _pairwise_sum,
+    backfit_model_text,
+    prune_model_text,
+)
 
 EFFECTS = np.array([0.0, 2.0, -1.0, 3.0])  # an action's effect on the label
 # The effects where x0 <= 0 and where x0 > 0. They do not cancel over the two sides: with
@@ -197,8 +203,8 @@ def test_routing_matches_lightgbm_leaves_with_missing_values_and_categories():
     missing_types, categorical = set(), False
     for zero_as_missing in (False, True):
         text = fit(inputs, labels, [2], zero_as_missing=zero_as_missing)
-        _, n_features, blocks = _split_model_text(text)
-        tree = _parse_tree(0, blocks[0], n_features)
+        _, n_features, blocks = split_model(text)
+        tree = parse_tree(0, blocks[0], n_features)
         decisions = np.array(Tree(text).fields["decision_type"], dtype=np.int64)
         missing_types |= set((decisions >> 2) & 3)
         categorical |= bool(np.any(decisions & 1))

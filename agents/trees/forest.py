@@ -43,52 +43,18 @@ on small forests, where its per-call cost dominates; on hundreds of trees both a
 bound by the walk itself (a data-dependent branch per node), and a branch-free walk
 of four rows in lockstep measured no faster than this walk over the actions.
 
-Only what Ψ needs is read: single-output models (``num_tree_per_iteration=1``) of
-constant-leaf trees summed, not averaged; linear trees and ``average_output`` models
-(random forests) are refused.
+The model texts are read by :mod:`agents.trees.model_text`, which keeps only what Ψ
+needs: single-output models (``num_tree_per_iteration=1``) of constant-leaf trees
+summed, not averaged; linear trees and ``average_output`` models (random forests) are
+refused.
 """
 
 from __future__ import annotations
 
-import re
-from typing import NamedTuple
-
 import numba
 import numpy as np
 
-# LightGBM's kZeroThreshold: the C++ literal 1e-35f, a float, stored in a double.
-ZERO_THRESHOLD = float(np.float32(1e-35))
-# A categorical value at or above 2**31 overflows int32; x86 then yields INT_MIN (< 0).
-_INT_RANGE_END = 2.0**31
-# LightGBM's decision_type: bit 0 categorical, bit 1 default left, bits 2-3 missing type.
-_CATEGORICAL = 1
-_DEFAULT_LEFT = 2
-_MISSING_ZERO = 1
-_MISSING_NAN = 2
-# The walk's node kind: categorical, or numerical with where NaN and zero go.
-_NAN_LEFT = 2
-_ZERO_LEFT = 4
-_TREE_LINE = re.compile(r"^Tree=(.*)\n", re.MULTILINE)
-
-
-class _Tree(NamedTuple):
-    """One parsed tree: node arrays (empty for a one-leaf tree), leaves, category bitsets.
-
-    ``kind`` is ``_CATEGORICAL`` or the directions of NaN and zero at a numerical
-    node; ``bitset_start`` and ``bitset_words`` locate a categorical node's bitset in
-    the tree's ``cat_threshold`` (no words for a numerical node).
-    """
-
-    text: str
-    split_feature: np.ndarray
-    threshold: np.ndarray
-    kind: np.ndarray
-    left_child: np.ndarray
-    right_child: np.ndarray
-    bitset_start: np.ndarray
-    bitset_words: np.ndarray
-    leaf_value: np.ndarray
-    cat_threshold: np.ndarray
+from agents.trees.model_text import ParsedTree, goes_left, parse_model
 
 
 class _GrowingArray:
@@ -165,13 +131,12 @@ class Forest:
             raise ValueError(
                 f"invalid LightGBM model text of type {type(model_text).__name__}: expected str"
             )
-        header, n_features, blocks = _split_model_text(model_text)
+        header, n_features, trees = parse_model(model_text)
         if self.n_features is not None and n_features != self.n_features:
             raise ValueError(
                 f"invalid LightGBM model text: max_feature_idx={n_features - 1}, expected "
                 f"{self.n_features - 1} (the forest's)"
             )
-        trees = [_parse_tree(k, block, n_features) for k, block in enumerate(blocks)]
         if self._header is None:
             self._header, self.n_features = header, n_features
         for tree in trees:
@@ -179,7 +144,7 @@ class Forest:
         self._arrays = self._views()
         return len(trees)
 
-    def _add(self, tree: _Tree) -> None:
+    def _add(self, tree: ParsedTree) -> None:
         for name, array in self._nodes.items():
             values = getattr(tree, name)
             array.extend(values + self._cat_threshold.size if name == "bitset_start" else values)
@@ -265,202 +230,6 @@ class Forest:
         return scores
 
 
-def model_feature_infos(text: str) -> list[str]:
-    """The ``feature_infos`` of a LightGBM model text's header, one entry per feature, as
-    LightGBM wrote them from the data of the model's first fit: ``[min:max]`` of a
-    numerical feature, ``-1:c:c:...`` of a categorical one (its NaN bin, then the
-    categories it kept, most frequent first; a category seen fewer than
-    ``min_data_in_bin`` (3) times, after the two most frequent, is left out), ``none`` for
-    a feature of one value."""
-    header, n_features, _ = _split_model_text(text)
-    fields = dict(line.split("=", 1) for line in header.splitlines() if "=" in line)
-    infos = fields.get("feature_infos", "").split()
-    if len(infos) != n_features:
-        raise _invalid(
-            f"feature_infos has {len(infos)} entries, expected {n_features} "
-            "(max_feature_idx + 1)"
-        )
-    return infos
-
-
-def _invalid(reason: str) -> ValueError:
-    return ValueError(f"invalid LightGBM model text: {reason}")
-
-
-def _split_model_text(text: str) -> tuple[str, int, list[str]]:
-    """The header to keep, the number of features, and each tree's text (without Tree=k)."""
-    first_tree = _TREE_LINE.search(text)
-    end = text.find("end of trees")
-    if first_tree is None or end < first_tree.start():
-        raise _invalid("expected 'Tree=0' ... 'end of trees' (a Booster.model_to_string())")
-    header_lines = [
-        line
-        for line in text[: first_tree.start()].splitlines()
-        if line.strip() and not line.startswith("tree_sizes=")
-    ]
-    if not header_lines or header_lines[0] != "tree":
-        first = header_lines[0] if header_lines else ""
-        raise _invalid(f"first line {first!r}, expected 'tree'")
-    fields = dict(line.split("=", 1) for line in header_lines if "=" in line)
-    if "average_output" in header_lines:
-        raise _invalid("average_output (a random forest's mean of trees), expected a sum")
-    for key in ("num_class", "num_tree_per_iteration"):
-        if fields.get(key, "1") != "1":
-            raise _invalid(f"{key}={fields[key]}, expected 1 (one output)")
-    try:
-        n_features = int(fields["max_feature_idx"]) + 1
-    except (KeyError, ValueError):
-        raise _invalid(
-            f"max_feature_idx={fields.get('max_feature_idx')!r}, expected an int"
-        ) from None
-    if n_features < 1:
-        raise _invalid(f"max_feature_idx={n_features - 1}, expected >= 0")
-    pieces = _TREE_LINE.split(text[first_tree.start() : end])
-    names, blocks = pieces[1::2], pieces[2::2]
-    for k, name in enumerate(names):
-        if name.strip() != str(k):
-            raise _invalid(f"tree header 'Tree={name}', expected 'Tree={k}'")
-    return "\n".join(header_lines) + "\n", n_features, [block.strip("\n") for block in blocks]
-
-
-def _numbers(fields: dict, key: str, count: int, dtype: type, tree: int) -> np.ndarray:
-    """Field ``key`` of tree ``tree`` as ``count`` numbers (``dtype`` int64 or float64)."""
-    tokens = fields[key].split()
-    if len(tokens) != count:
-        raise _invalid(f"tree {tree} has {len(tokens)} {key} values, expected {count}")
-    try:
-        return np.array(tokens, dtype=dtype)
-    except (ValueError, OverflowError):
-        raise _invalid(f"tree {tree} {key}={fields[key][:40]!r}, expected numbers") from None
-
-
-def _parse_tree(index: int, block: str, n_features: int) -> _Tree:
-    """One tree's arrays, checked so that the compiled walk stays inside them and ends."""
-    fields = {}
-    for line in block.splitlines():
-        key, sep, value = line.partition("=")
-        if not sep:
-            raise _invalid(f"tree {index} line {line[:40]!r}, expected key=value")
-        fields[key] = value
-    for key in ("num_leaves", "num_cat", "leaf_value"):
-        if key not in fields:
-            raise _invalid(f"tree {index} has no {key}")
-    num_leaves, num_cat = (
-        int(_numbers(fields, key, 1, np.int64, index)[0]) for key in ("num_leaves", "num_cat")
-    )
-    if num_leaves < 1 or num_cat < 0:
-        raise _invalid(
-            f"tree {index} num_leaves={num_leaves} num_cat={num_cat}, expected >= 1, >= 0"
-        )
-    if fields.get("is_linear", "0") != "0":
-        raise _invalid(f"tree {index} is_linear={fields['is_linear']}, expected 0")
-    leaf_value = _numbers(fields, "leaf_value", num_leaves, np.float64, index)
-    if not np.isfinite(leaf_value).all():
-        bad = leaf_value[~np.isfinite(leaf_value)][0]
-        raise _invalid(f"tree {index} leaf_value holds {bad}, expected finite numbers")
-    if num_leaves == 1:  # LightGBM reads nothing else of a one-leaf tree
-        none = np.zeros(0, dtype=np.int64)
-        return _Tree(
-            block, none, np.zeros(0), none, none, none, none, none, leaf_value,
-            cat_threshold=np.zeros(0, dtype=np.uint32),
-        )  # fmt: skip
-    n_nodes = num_leaves - 1
-    for key in ("split_feature", "threshold", "left_child", "right_child"):
-        if key not in fields:
-            raise _invalid(f"tree {index} has no {key}")
-    split_feature = _numbers(fields, "split_feature", n_nodes, np.int64, index)
-    threshold = _numbers(fields, "threshold", n_nodes, np.float64, index)
-    left_child = _numbers(fields, "left_child", n_nodes, np.int64, index)
-    right_child = _numbers(fields, "right_child", n_nodes, np.int64, index)
-    decision_type = (
-        _numbers(fields, "decision_type", n_nodes, np.int64, index)
-        if "decision_type" in fields
-        else np.zeros(n_nodes, dtype=np.int64)
-    )
-    if split_feature.min() < 0 or split_feature.max() >= n_features:
-        raise _invalid(f"tree {index} split_feature outside [0, {n_features})")
-    if decision_type.min() < 0 or decision_type.max() > 127:
-        raise _invalid(f"tree {index} decision_type outside [0, 127] (an int8 of flags)")
-    # Every node but the root, and every leaf, must be some node's child exactly once:
-    # then the walk from the root meets no cycle and stops at a leaf.
-    children = np.concatenate((left_child, right_child))
-    if not (
-        np.array_equal(np.sort(children[children >= 0]), np.arange(1, n_nodes))
-        and np.array_equal(np.sort(~children[children < 0]), np.arange(num_leaves))
-    ):
-        raise _invalid(f"tree {index} children do not form a tree of {num_leaves} leaves")
-    kind = _node_kinds(decision_type, threshold, num_cat)
-    bitset_start = np.zeros(n_nodes, dtype=np.int64)
-    bitset_words = np.zeros(n_nodes, dtype=np.int64)
-    cat_threshold = np.zeros(0, dtype=np.int64)
-    if num_cat > 0:
-        for key in ("cat_boundaries", "cat_threshold"):
-            if key not in fields:
-                raise _invalid(f"tree {index} has num_cat={num_cat} but no {key}")
-        cat_boundaries = _numbers(fields, "cat_boundaries", num_cat + 1, np.int64, index)
-        if cat_boundaries[0] != 0 or np.any(np.diff(cat_boundaries) < 0):
-            raise _invalid(f"tree {index} cat_boundaries not rising from 0")
-        cat_threshold = _numbers(fields, "cat_threshold", int(cat_boundaries[-1]), np.int64, index)
-        if cat_threshold.size and (cat_threshold.min() < 0 or cat_threshold.max() >= 2**32):
-            raise _invalid(f"tree {index} cat_threshold outside the uint32 range")
-        categorical = kind == _CATEGORICAL
-        sets = threshold[categorical]  # a categorical node's threshold is its bitset's index
-        if np.any((sets != np.floor(sets)) | (sets < 0) | (sets >= num_cat)):
-            raise _invalid(f"tree {index} categorical threshold outside [0, num_cat={num_cat})")
-        sets = sets.astype(np.int64)
-        bitset_start[categorical] = cat_boundaries[sets]
-        bitset_words[categorical] = cat_boundaries[sets + 1] - cat_boundaries[sets]
-    return _Tree(
-        block, split_feature, threshold, kind, left_child, right_child,
-        bitset_start, bitset_words, leaf_value, cat_threshold.astype(np.uint32),
-    )  # fmt: skip
-
-
-def _node_kinds(decision_type: np.ndarray, threshold: np.ndarray, num_cat: int) -> np.ndarray:
-    """Each node's kind for the walk, from LightGBM's NumericalDecision rules.
-
-    At a numerical node NaN becomes 0.0 unless the missing type is NaN; then a zero
-    under the type Zero, or a NaN under the type NaN, takes the default direction, and
-    any other value compares with the threshold. So where NaN and zero go is fixed per
-    node, and the walk's common case is one comparison. GetLeaf walks a tree without
-    categories (``num_cat == 0``) by numerical decisions only, whatever bit 0 says.
-    """
-    missing_type = (decision_type >> 2) & 3
-    default_left = (decision_type & _DEFAULT_LEFT) > 0
-    zero_compares_left = threshold >= 0.0
-    nan_left = np.where(
-        (missing_type == _MISSING_ZERO) | (missing_type == _MISSING_NAN),
-        default_left,
-        zero_compares_left,
-    )
-    zero_left = np.where(missing_type == _MISSING_ZERO, default_left, zero_compares_left)
-    kind = _NAN_LEFT * nan_left + _ZERO_LEFT * zero_left
-    if num_cat > 0:
-        kind[(decision_type & _CATEGORICAL) > 0] = _CATEGORICAL
-    return kind.astype(np.int64)
-
-
-@numba.njit(cache=True)
-def _goes_left(value, kind, threshold, bitsets, bitset_start, bitset_words):
-    """LightGBM's Tree::Decision for one feature value at a node of these fields."""
-    if kind == _CATEGORICAL:
-        # NaN fails both comparisons and goes right, as x86's INT_MIN for it does; so do
-        # values past int32 (INT_MIN too), which also keeps int() below defined. Values
-        # in the zero band truncate to category 0 either way.
-        if not (value > -1.0 and value < _INT_RANGE_END):
-            return False
-        category = int(value)
-        word = category // 32
-        if word >= bitset_words:
-            return False
-        return (np.int64(bitsets[bitset_start + word]) >> (category % 32)) & 1 == 1
-    if abs(value) > ZERO_THRESHOLD:  # neither NaN nor in the zero band
-        return value <= threshold
-    if np.isnan(value):
-        return (kind & _NAN_LEFT) > 0
-    return (kind & _ZERO_LEFT) > 0
-
-
 @numba.njit(cache=True)
 def _add_tree_scores(states, since, until, forest, scores):
     """scores[i, a] += each tree's leaf for (states[i], a), trees in order.
@@ -495,14 +264,14 @@ def _add_tree_scores(states, since, until, forest, scores):
                     start, words = bitset_start[at], bitset_words[at]
                     feature = split_feature[at]
                     if feature < n_state_features:
-                        if _goes_left(states[row, feature], node_kind, cut, bitsets, start, words):
+                        if goes_left(states[row, feature], node_kind, cut, bitsets, start, words):
                             node = left_child[at]
                         else:
                             node = right_child[at]
                         continue
                     middle = low
                     for k in range(low, high):
-                        if _goes_left(float(order[k]), node_kind, cut, bitsets, start, words):
+                        if goes_left(float(order[k]), node_kind, cut, bitsets, start, words):
                             order[k], order[middle] = order[middle], order[k]
                             middle += 1
                     if middle == low:

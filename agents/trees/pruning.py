@@ -5,22 +5,22 @@ on part of the examples and prunes it on a held-out part; LightGBM grows its tre
 never prunes them, so on noisy labels its leaves fit the noise. :func:`prune_model_text`
 takes the model text of one LightGBM tree and a held-out pruning set and returns the model
 text of the reduced-error-pruned tree, loadable by ``lgb.Booster(model_str=...)`` and by
-:meth:`agents.forest.Forest.append`; :func:`backfit_model_text` then refits its leaves on
+:meth:`agents.trees.forest.Forest.append`; :func:`backfit_model_text` then refits its leaves on
 all the examples, REPTree's last step.
 
 Pruning. Every pruning example is routed down the tree by the node decision of
-:mod:`agents.forest` (LightGBM's ``Tree::Decision``: missing types, default directions, the
-zero band and categorical bitsets), so it reaches the leaf ``Booster.predict`` would give
-it. Then the internal nodes are visited bottom-up, each after its children: a node's
-squared error on the pruning examples that reach it, with its already-pruned subtree
-predicting them, is compared with the error of the node made a leaf, and the subtree is
-replaced by that leaf when the leaf's error is not larger. That is REPTree's rule
-(``errorTree >= holdOutError``): a tie prunes, fewer nodes for the same error. A node that
-no pruning example reaches has error 0 either way and is pruned too: as in REPTree, the
-held-out data give no evidence for its split. So an empty pruning set prunes the tree to
-its root, and a one-leaf tree is returned as it is. The pass is compiled (numba), and it
-sums each node's errors as ``np.sum`` would, pairwise and bit for bit, so its decisions,
-near-ties included, are those of the numpy loop it replaced.
+:func:`agents.trees.model_text.goes_left` (LightGBM's ``Tree::Decision``: missing types,
+default directions, the zero band and categorical bitsets), so it reaches the leaf
+``Booster.predict`` would give it. Then the internal nodes are visited bottom-up, each
+after its children: a node's squared error on the pruning examples that reach it, with
+its already-pruned subtree predicting them, is compared with the error of the node made a
+leaf, and the subtree is replaced by that leaf when the leaf's error is not larger. That
+is REPTree's rule (``errorTree >= holdOutError``): a tie prunes, fewer nodes for the same
+error. A node that no pruning example reaches has error 0 either way and is pruned too:
+as in REPTree, the held-out data give no evidence for its split. So an empty pruning set
+prunes the tree to its root, and a one-leaf tree is returned as it is. The pass is
+compiled (numba), and it sums each node's errors as ``np.sum`` would, pairwise and bit
+for bit, so its decisions, near-ties included, are those of the numpy loop it replaced.
 
 Scale. The labels are those the tree was fitted to (the gradient labels of h_t), and the
 tree's outputs are η·h (LightGBM shrinks the leaves by the learning rate), so the errors
@@ -48,7 +48,7 @@ takes its node's ``internal_value`` and ``internal_count`` and, as ``leaf_weight
 exact sum (``math.fsum``, written with ``repr``) of the weights of the leaves it replaces.
 A tree pruned to its root is written in LightGBM's one-leaf format (empty node arrays and
 ``leaf_weight``). The header loses ``tree_sizes`` (LightGBM then reads the trees one after
-the other, as for :meth:`~agents.forest.Forest.model_string`), and the trailer loses
+the other, as for :meth:`~agents.trees.forest.Forest.model_string`), and the trailer loses
 ``feature_importances``, LightGBM's count of the unpruned splits, which it writes for
 people and never reads back; the parameters stay.
 """
@@ -61,13 +61,13 @@ import re
 import numba
 import numpy as np
 
-from agents.forest import (
-    _CATEGORICAL,
-    _goes_left,
-    _invalid,
-    _numbers,
-    _parse_tree,
-    _split_model_text,
+from agents.trees.model_text import (
+    CATEGORICAL,
+    goes_left,
+    invalid_model_text,
+    parse_tree,
+    split_model,
+    tree_numbers,
 )
 
 # The per-node and per-leaf fields LightGBM 4 writes, in its order; a tree with any other
@@ -96,10 +96,10 @@ def prune_model_text(model_text: str, inputs: np.ndarray, labels: np.ndarray) ->
     a text of more than one tree, or pruning data of the wrong shape raise a one-line
     ValueError.
     """
-    header, n_features, blocks = _split_model_text(model_text)
+    header, n_features, blocks = split_model(model_text)
     if len(blocks) != 1:
-        raise _invalid(f"{len(blocks)} trees, expected 1 (one boosting round)")
-    tree = _parse_tree(0, blocks[0], n_features)
+        raise invalid_model_text(f"{len(blocks)} trees, expected 1 (one boosting round)")
+    tree = parse_tree(0, blocks[0], n_features)
     inputs = np.ascontiguousarray(inputs, dtype=np.float64)
     if inputs.ndim != 2 or inputs.shape[1] != n_features:
         raise ValueError(f"invalid inputs of shape {inputs.shape}: expected (n, {n_features})")
@@ -127,17 +127,17 @@ def prune_model_text(model_text: str, inputs: np.ndarray, labels: np.ndarray) ->
 
 def _tokens(block: str, n_leaves: int) -> dict[str, list[str]]:
     """Each field of a tree of ``n_leaves`` leaves as its tokens, the fields the pruned tree
-    copies checked to be numbers (``_parse_tree`` checked the others)."""
+    copies checked to be numbers (``parse_tree`` checked the others)."""
     fields = dict(line.split("=", 1) for line in block.splitlines())
     unknown = sorted(set(fields) - _KNOWN_FIELDS)
     if unknown:
-        raise _invalid(f"tree field {unknown[0]!r} unknown to the pruner")
+        raise invalid_model_text(f"tree field {unknown[0]!r} unknown to the pruner")
     counts = {key: n_leaves - 1 for key in ("split_gain", "decision_type", *_INTERNAL_FIELDS)}
     counts.update({key: n_leaves for key in _LEAF_FIELDS}, shrinkage=1)
     for key, count in counts.items():
         if key not in fields:
-            raise _invalid(f"tree 0 has no {key}")
-        _numbers(fields, key, count, np.float64, 0)
+            raise invalid_model_text(f"tree 0 has no {key}")
+        tree_numbers(fields, key, count, np.float64, 0)
     return {key: value.split() for key, value in fields.items()}
 
 
@@ -152,7 +152,7 @@ def _leaves_of_rows(
         node = 0
         while node >= 0:
             value = inputs[row, split_feature[node]]
-            if _goes_left(
+            if goes_left(
                 value, kind[node], threshold[node], bitsets, bitset_start[node], bitset_words[node]
             ):
                 node = left_child[node]
@@ -316,7 +316,7 @@ def _tree_block(tree, tokens: dict[str, list[str]], pruned: np.ndarray) -> str:
             fields["leaf_count"].append(tokens["internal_count"][end])
     # A categorical node's threshold indexes its bitset: the kept ones keep their order.
     categorical = sorted(
-        (node for node in kept if tree.kind[node] == _CATEGORICAL),
+        (node for node in kept if tree.kind[node] == CATEGORICAL),
         key=lambda node: tree.threshold[node],
     )
     boundaries = [int(word) for word in tokens.get("cat_boundaries", ["0"])]
@@ -351,10 +351,10 @@ def backfit_model_text(model_text: str, inputs: np.ndarray, labels: np.ndarray) 
     ``repr`` so it round-trips; the splits are unchanged. A one-leaf tree is returned as
     it is (its value is already η_t times the mean label of its fit).
     """
-    _, n_features, blocks = _split_model_text(model_text)
+    _, n_features, blocks = split_model(model_text)
     if len(blocks) != 1:
-        raise _invalid(f"{len(blocks)} trees, expected 1 (one boosting round)")
-    tree = _parse_tree(0, blocks[0], n_features)
+        raise invalid_model_text(f"{len(blocks)} trees, expected 1 (one boosting round)")
+    tree = parse_tree(0, blocks[0], n_features)
     if len(tree.leaf_value) == 1:
         return model_text
     inputs = np.ascontiguousarray(inputs, dtype=np.float64)

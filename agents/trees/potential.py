@@ -11,7 +11,7 @@ so that the tree LightGBM stores is already η_t·h_t.
 
 Evaluating Ψ never costs one call per tree, and adding a tree never re-reads the
 others: every fitted tree's LightGBM model text is appended to one
-:class:`~agents.forest.Forest`, which parses it once and sums all trees in compiled
+:class:`~agents.trees.forest.Forest`, which parses it once and sums all trees in compiled
 code, bit-identical to LightGBM's own ``predict`` of the merged model (which
 :meth:`TreePotential.model_string` writes, for saving). ``increment(states, since=k)``
 sums only the trees after the first k, which lets a caller holding Ψ from k trees ago
@@ -36,7 +36,7 @@ so that one split on "the distance to a pill through the move" serves every move
 where on the plain rows a tree must split on the action first and learn each move's
 rule from its own examples. An action without a block (an empty list: Ms. Pac-Man's
 NEUTRAL) has NaN there, LightGBM's missing value. Ψ is then evaluated on the
-materialised rows (:meth:`~agents.forest.Forest.predict`), still bit-identical to
+materialised rows (:meth:`~agents.trees.forest.Forest.predict`), still bit-identical to
 LightGBM's ``predict``; the action stays a categorical feature, the last one.
 
 Continuous actions (the paper's helicopter: "four policy functions simultaneously, each
@@ -69,8 +69,8 @@ import lightgbm as lgb
 import numba
 import numpy as np
 
-from agents.forest import Forest
-from agents.pruning import backfit_model_text, prune_model_text
+from agents.trees.forest import Forest
+from agents.trees.pruning import backfit_model_text, prune_model_text
 
 LIGHTGBM_MAX_LEAVES = 131072
 DEDUPLICATE_FROM = 1024
@@ -141,7 +141,7 @@ def fit_one_tree(
 
     With ``prune_fraction`` > 0, that share of the examples (drawn with the fit's seed) is
     held out, the tree is grown on the rest, reduced-error pruned on it and its leaves
-    refitted on all the examples (:mod:`agents.pruning`), as the authors' WEKA REPTrees
+    refitted on all the examples (:mod:`agents.trees.pruning`), as the authors' WEKA REPTrees
     were (a third held out).
     """
     if prune_fraction > 0:
