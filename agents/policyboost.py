@@ -125,11 +125,10 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from agents.policies import SAMPLINGS, GibbsFamily, softmax
+from agents.policies import softmax
 from agents.pools import BestPool, ReservoirPool
 from agents.spaces import check_demonstrations, check_trajectories
-from agents.tree_policy import TreePolicyLearner, check_action_features
-from agents.trees.potential import TreePotential, VectorTreePotential
+from agents.tree_policy import TreePolicyLearner
 from pb_core.checks import check_choice, check_number, check_positive_int
 from pb_core.trajectory import Trajectory
 
@@ -302,30 +301,17 @@ class PolicyBoost(TreePolicyLearner):
         demonstrations: list[Trajectory] | None = None,
     ):
         self.step_size = check_number("step_size", step_size, 0.0, open_low=True)
-        self.epsilon = check_number("epsilon", epsilon, 0.0, 1.0)
-        self.width = check_number("width", width, 0.0, open_low=True)
-        self.tree_depth = check_positive_int("tree_depth", tree_depth)
+        self._set_tree_hyperparameters(
+            epsilon, sampling, width, tree_depth, min_leaf_fraction, prune_fraction,
+            action_features, num_threads,
+        )
         self.pool_best = check_positive_int("pool_best", pool_best, minimum=0)
         self.pool_uniform = check_positive_int("pool_uniform", pool_uniform, minimum=0)
         self.n_trajectories = check_positive_int("n_trajectories", n_trajectories)
         self.objective = check_choice("objective", objective, OBJECTIVES)
         self.baseline = check_choice("baseline", baseline, BASELINES)
         self.label_scaling = check_choice("label_scaling", label_scaling, LABEL_SCALINGS)
-        if isinstance(min_leaf_fraction, str):
-            self.min_leaf_fraction = check_choice(
-                "min_leaf_fraction", min_leaf_fraction, ("auto",), " or a number > 0 and <= 1"
-            )
-        else:
-            self.min_leaf_fraction = check_number(
-                "min_leaf_fraction", min_leaf_fraction, 0.0, 1.0, open_low=True
-            )
-        self.prune_fraction = check_number("prune_fraction", prune_fraction, 0.0, 0.9)
-        self.num_threads = check_positive_int("num_threads", num_threads)
-        self.action_features = check_action_features(action_features)
         self.demonstrations = check_trajectories(demonstrations)
-        self.sampling = check_choice("sampling", sampling, SAMPLINGS)
-        self.family = GibbsFamily(self.epsilon, self.sampling)
-        self.potential: TreePotential | VectorTreePotential | None = None
         self._best: BestPool | None = None
         self._uniform: ReservoirPool | None = None
 

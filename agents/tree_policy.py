@@ -44,10 +44,17 @@ from gymnasium import spaces
 
 from agents.base import BatchLearner
 from agents.learner_file import Fields, read_box, shown
-from agents.policies import GaussianFamily, GibbsFamily, PolicyFamily, is_bounded_vector_box
+from agents.policies import (
+    SAMPLINGS,
+    GaussianFamily,
+    GibbsFamily,
+    PolicyFamily,
+    is_bounded_vector_box,
+)
 from agents.spaces import is_discrete_from_zero
 from agents.trees.model_text import model_feature_infos
 from agents.trees.potential import TreePotential, VectorTreePotential, action_feature_columns
+from pb_core.checks import check_choice, check_number, check_positive_int
 
 
 class TreePolicyLearner(BatchLearner):
@@ -55,10 +62,11 @@ class TreePolicyLearner(BatchLearner):
 
     Subclasses set ``initial_potential`` (Ψ0 of the discrete potential; the continuous
     one starts from Ψ0 = 0, the Gaussian centred in the middle of a symmetric box) and
-    have the attributes ``epsilon``, ``sampling``, ``width``, ``tree_depth``,
-    ``min_leaf_fraction``, ``prune_fraction``, ``action_features`` and ``num_threads``
-    (:func:`check_action_features` validates the last but one); they implement
-    ``_update`` (fitting through :meth:`_fit_tree`) and may extend ``_start``.
+    set the hyperparameters they share, ``epsilon``, ``sampling``, ``width``,
+    ``tree_depth``, ``min_leaf_fraction``, ``prune_fraction``, ``action_features`` and
+    ``num_threads``, through :meth:`_set_tree_hyperparameters`, which checks them once
+    for both; they implement ``_update`` (fitting through :meth:`_fit_tree`) and may
+    extend ``_start``.
     """
 
     initial_potential: ClassVar[float]
@@ -79,6 +87,45 @@ class TreePolicyLearner(BatchLearner):
 
     auto_min_leaf_fractions: ClassVar[dict[str, float] | None] = None
     """A learner that takes ``min_leaf_fraction="auto"``: the fraction by policy family."""
+
+    def _set_tree_hyperparameters(
+        self,
+        epsilon: float,
+        sampling: str,
+        width: float,
+        tree_depth: int,
+        min_leaf_fraction: float | str,
+        prune_fraction: float,
+        action_features: str | list[list[int]] | None,
+        num_threads: int,
+    ) -> None:
+        """Check and set the hyperparameters PolicyBoost and NPPG share, and the Gibbs
+        family the policy starts with (:meth:`_start` puts the Gaussian one in its place
+        on a continuous action space); a bad value is the one-line error of
+        :mod:`pb_core.checks`.
+
+        ``min_leaf_fraction`` is a number in (0, 1], or ``"auto"`` only for a learner
+        with ``auto_min_leaf_fractions`` (PolicyBoost: the fraction by policy family,
+        resolved in :meth:`_tree_settings`); NPPG has none, so its ``"auto"`` is refused
+        as any other value that is not a number.
+        """
+        self.epsilon = check_number("epsilon", epsilon, 0.0, 1.0)
+        self.width = check_number("width", width, 0.0, open_low=True)
+        self.tree_depth = check_positive_int("tree_depth", tree_depth)
+        if isinstance(min_leaf_fraction, str) and self.auto_min_leaf_fractions is not None:
+            self.min_leaf_fraction = check_choice(
+                "min_leaf_fraction", min_leaf_fraction, ("auto",), " or a number > 0 and <= 1"
+            )
+        else:
+            self.min_leaf_fraction = check_number(
+                "min_leaf_fraction", min_leaf_fraction, 0.0, 1.0, open_low=True
+            )
+        self.prune_fraction = check_number("prune_fraction", prune_fraction, 0.0, 0.9)
+        self.num_threads = check_positive_int("num_threads", num_threads)
+        self.action_features = check_action_features(action_features)
+        self.sampling = check_choice("sampling", sampling, SAMPLINGS)
+        self.family = GibbsFamily(self.epsilon, self.sampling)
+        self.potential = None
 
     def _tree_settings(self, family: str) -> dict[str, Any]:
         """The trees' settings under the policy ``family`` (``"gibbs"``, ``"gaussian"``)."""

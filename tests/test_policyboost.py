@@ -1,6 +1,7 @@
 """PolicyBoost's parts: labels, pools, the potential, persistence, bad input."""
 
 import math
+import re
 
 import lightgbm as lgb
 import numpy as np
@@ -8,6 +9,7 @@ import pytest
 
 import agents
 import pb_envs  # noqa: F401  (registers the env ids)
+from agents.nppg import NPPG
 from agents.policies import GibbsFamily
 from agents.policyboost import PolicyBoost, centralised_labels, ranking_labels
 from agents.pools import BestPool, ReservoirPool
@@ -518,3 +520,35 @@ def test_a_pruned_potential_grows_smaller_trees_that_lightgbm_reads_the_same():
     # The signal survives: right of 5 action 0 is preferred, left of it action 1.
     psi = pruned.values(np.array([[2.0], [8.0]]))
     assert psi[0, 1] > psi[0, 0] and psi[1, 0] > psi[1, 1]
+
+
+@pytest.mark.parametrize(
+    ("argument", "value", "message"),
+    [("epsilon", 1.5, "invalid epsilon 1.5: expected a number >= 0.0 and <= 1.0"),
+     ("sampling", "soft", "invalid sampling 'soft': expected one of 'gibbs', 'greedy'"),
+     ("width", 0.0, "invalid width 0.0: expected a number > 0.0"),
+     ("tree_depth", 0, "invalid tree_depth 0: expected an int >= 1"),
+     ("min_leaf_fraction", 1.5, "invalid min_leaf_fraction 1.5: expected a number > 0.0 and "
+      "<= 1.0"),
+     ("prune_fraction", 0.95, "invalid prune_fraction 0.95: expected a number >= 0.0 and "
+      "<= 0.9"),
+     ("action_features", "all", "invalid action_features 'all': expected None, 'env' or a list"),
+     ("num_threads", 0, "invalid num_threads 0: expected an int >= 1")],
+)
+def test_the_shared_tree_hyperparameters_are_checked_alike_for_both_tree_learners(
+    argument, value, message
+):
+    """PolicyBoost and NPPG check the hyperparameters of their trees and Gibbs family
+    with one function: the same one-line error for the same bad value."""
+    for learner in (PolicyBoost, NPPG):
+        with pytest.raises(ValueError, match=f"^{re.escape(message)}"):
+            learner(**{argument: value})
+
+
+def test_only_policyboost_resolves_min_leaf_fraction_auto():
+    """"auto" is PolicyBoost's (the fraction by policy family); NPPG has no such table,
+    so "auto" is refused as a value that is not a number."""
+    assert PolicyBoost(min_leaf_fraction="auto").min_leaf_fraction == "auto"
+    message = "invalid min_leaf_fraction 'auto': expected a number > 0.0 and <= 1.0"
+    with pytest.raises(ValueError, match=f"^{re.escape(message)}$"):
+        NPPG(min_leaf_fraction="auto")
