@@ -28,6 +28,7 @@ from __future__ import annotations
 import importlib
 import inspect
 from collections.abc import Callable
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -47,8 +48,13 @@ deterministic choice. A policy of the observations alone ignores the indices; a
 controller that reads the env's state (Ms. Pac-Man's) needs them."""
 
 
-def make_vector_env(env: str | gym.vector.VectorEnv, num_envs: int) -> gym.vector.VectorEnv:
-    """The env a learner runs on: a registered id becomes a vector env of ``num_envs`` rows.
+def make_vector_env(
+    env: str | gym.vector.VectorEnv, num_envs: int, **env_kwargs: Any
+) -> gym.vector.VectorEnv:
+    """The env a learner or the bench runs on: a registered id becomes a vector env of
+    ``num_envs`` rows, its envs built with the constructor keywords ``env_kwargs`` (e.g.
+    Ms. Pac-Man's ``decision="junction"``). The one vector-env factory of the project:
+    the bench's training and evaluation envs (:mod:`pb_bench.envs`) are built here too.
 
     ``"module:id"`` (Gymnasium's form, e.g. ``"pb_envs:CorridorWorld-PB-v0"``) imports the
     module first, which registers its ids.
@@ -59,12 +65,18 @@ def make_vector_env(env: str | gym.vector.VectorEnv, num_envs: int) -> gym.vecto
     Gymnasium's ``SyncVectorEnv`` of its single env in NEXT_STEP mode: Gymnasium's
     DISABLED ``SyncVectorEnv`` refuses a step of a finished row, and a lockstep run keeps
     stepping the rows whose episodes are over (module docstring). A ``VectorEnv`` is used
-    as it is.
+    as it is, and takes no keywords.
     """
     if isinstance(env, gym.vector.VectorEnv):
+        if env_kwargs:
+            raise ValueError(
+                f"invalid env keywords {sorted(env_kwargs)} for an already built vector env "
+                f"{env}: expected an env id to build with them"
+            )
         return env
     if not isinstance(env, str):
         raise ValueError(f"invalid env {env!r}: expected an env id or a gymnasium VectorEnv")
+    num_envs = check_positive_int("num_envs", num_envs)
     if ":" in env:
         # Gymnasium's "module:id" form: importing the module registers the id.
         module, env = env.split(":", 1)
@@ -78,11 +90,11 @@ def make_vector_env(env: str | gym.vector.VectorEnv, num_envs: int) -> gym.vecto
     if _native_takes_autoreset_mode(gym.spec(env)):
         return gym.make_vec(
             env, num_envs=num_envs, vectorization_mode="vector_entry_point",
-            autoreset_mode=AutoresetMode.DISABLED,
+            autoreset_mode=AutoresetMode.DISABLED, **env_kwargs,
         )
     return gym.make_vec(
         env, num_envs=num_envs, vectorization_mode="sync",
-        vector_kwargs={"autoreset_mode": AutoresetMode.NEXT_STEP},
+        vector_kwargs={"autoreset_mode": AutoresetMode.NEXT_STEP}, **env_kwargs,
     )
 
 

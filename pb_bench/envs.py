@@ -2,7 +2,8 @@
 trains on and the one every policy is evaluated on.
 
 Both are the env's native vector env in Gymnasium's DISABLED autoreset mode (what the
-learners and :func:`agents.episodes.run_episodes` run on), built with the leaderboard's
+learners and :func:`agents.episodes.run_episodes` run on), built by the one factory,
+:func:`agents.episodes.make_vector_env`, with the leaderboard's
 constructor keywords for the env (``leaderboard.toml``, e.g. Ms. Pac-Man's
 ``decision="junction"``) and the env's registered horizon.
 
@@ -18,18 +19,11 @@ from __future__ import annotations
 from typing import Any
 
 import gymnasium as gym
-from gymnasium.vector import AutoresetMode
 
-from pb_core.checks import check_choice, check_positive_int
+from agents.episodes import make_vector_env
+from pb_core.checks import check_choice
 
 PROTOCOLS = ("paper", "authors")
-
-
-def _vector_env(env_id: str, num_envs: int, **kwargs: Any) -> gym.vector.VectorEnv:
-    return gym.make_vec(
-        env_id, num_envs=check_positive_int("num_envs", num_envs),
-        vectorization_mode="vector_entry_point", autoreset_mode=AutoresetMode.DISABLED, **kwargs,
-    )
 
 
 def training_env(
@@ -38,9 +32,9 @@ def training_env(
     """The env a learner trains on under ``protocol``, with ``num_envs`` rows."""
     check_choice("protocol", protocol, PROTOCOLS)
     fixed = {"fixed_start": True} if protocol == "authors" else {}
-    return _vector_env(env_id, num_envs, **env_kwargs, **fixed)
+    return make_vector_env(env_id, num_envs, **env_kwargs, **fixed)
 
 
 def evaluation_env(env_id: str, env_kwargs: dict[str, Any], episodes: int) -> gym.vector.VectorEnv:
     """A fresh env of ``episodes`` rows for the held-out evaluation (paper-protocol starts)."""
-    return _vector_env(env_id, episodes, **env_kwargs)
+    return make_vector_env(env_id, episodes, **env_kwargs)

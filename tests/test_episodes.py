@@ -132,6 +132,33 @@ def test_the_learners_env_is_disabled_autoreset():
     assert env.num_envs == 5
 
 
+def test_the_factory_passes_the_env_keywords_and_the_bench_builds_its_envs_with_it():
+    """make_vector_env builds the env with its constructor keywords, DISABLED, and the
+    bench's training and evaluation envs are the same factory's (the same start states
+    for the same seed)."""
+    from pb_bench.envs import evaluation_env, training_env
+
+    corridor = make_vector_env("CorridorWorld-PB-v0", 4, fixed_start=True)
+    assert corridor.metadata["autoreset_mode"] == AutoresetMode.DISABLED
+    assert corridor.unwrapped.fixed_start is True
+    starts = corridor.reset(seed=5)[0]
+    assert np.array_equal(starts, training_env("CorridorWorld-PB-v0", {}, "authors", 4).reset(
+        seed=5)[0])
+    assert np.all(starts == starts[0])
+    assert np.array_equal(make_vector_env("CorridorWorld-PB-v0", 4).reset(seed=5)[0],
+                          evaluation_env("CorridorWorld-PB-v0", {}, 4).reset(seed=5)[0])
+
+
+def test_a_built_vector_env_takes_no_keywords_and_a_row_count_is_checked():
+    env = make_vector_env("CorridorWorld-PB-v0", 2)
+    assert make_vector_env(env, 2) is env
+    with pytest.raises(ValueError, match=r"^invalid env keywords \['fixed_start'\] for an "
+                                         "already built vector env"):
+        make_vector_env(env, 2, fixed_start=True)
+    with pytest.raises(ValueError, match=r"^invalid num_envs 0: expected an int >= 1$"):
+        make_vector_env("CorridorWorld-PB-v0", 0)
+
+
 @pytest.mark.parametrize(
     ("env", "message"),
     [
