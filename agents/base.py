@@ -8,12 +8,14 @@
   env id or a gymnasium ``VectorEnv`` of ``num_envs`` rows; ``callback(record, learner)``
   is called after every iteration, when ``learner.last_sample`` holds that iteration's
   sampled trajectories.
-- A learner's policy is a :mod:`policy family <agents.policies>` over its preferences:
-  ``behaviour_probabilities(observations)`` is β, the policy as sampled (exploration
-  included), on a batch (discrete actions); ``act(observations, deterministic)`` draws
-  from β, or takes the family's mode when ``deterministic``, a tie between actions of
-  maximal preference broken uniformly at random (``protocol.md``); ``greedy(observations,
-  tie_uniforms)`` gives that mode with the uniforms given and says which rows were ties.
+- A learner's policy is a :mod:`policy family <agents.policies>` over its preferences,
+  ``learner.policy`` (:class:`agents.policy.Policy`), which acts, saves and loads on its
+  own; the learner's acting delegates to it: ``behaviour_probabilities(observations)`` is
+  β, the policy as sampled (exploration included), on a batch (discrete actions);
+  ``act(observations, deterministic)`` draws from β, or takes the family's mode when
+  ``deterministic``, a tie between actions of maximal preference broken uniformly at
+  random (``protocol.md``); ``greedy(observations, tie_uniforms)`` gives that mode with
+  the uniforms given and says which rows were ties.
 - ``save(path)`` / ``load(path)`` round-trip exactly: the loaded learner gives the same
   probabilities on any input. Files are JSON, written atomically (:mod:`pb_core.files`);
   ``load`` checks every field first (:mod:`agents.learner_file`).
@@ -45,7 +47,8 @@ from agents.learner_file import (
     read_learner_document,
     shown,
 )
-from agents.policies import DiscreteFamily, PolicyFamily
+from agents.policies import PolicyFamily
+from agents.policy import Policy, Preferences
 from agents.spaces import check_box_observations
 from pb_core.checks import check_positive_int, check_seed
 from pb_core.files import write_json_atomically
@@ -127,8 +130,9 @@ class Learner(ABC):
     A subclass gives ``n_trajectories`` (m), the number ``random_streams`` of generators
     it draws from besides action sampling, its policy family ``family``, and:
     ``_start(env, rngs)`` (set up the model for ``env`` before the first iteration),
-    ``_iteration(env, rng, reset_seed)`` (one iteration), ``_preferences(states)`` (what
-    the family reads), ``_state()`` / ``_restore(state)`` (persistence).
+    ``_iteration(env, rng, reset_seed)`` (one iteration), ``_preference_model()`` (what
+    the family reads, whose ``values(states)`` are the preferences; with the family, the
+    learner's :attr:`policy`), ``_state()`` / ``_restore(state)`` (persistence).
     """
 
     name: ClassVar[str]
@@ -219,15 +223,37 @@ class Learner(ABC):
     # ----- the policy --------------------------------------------------------------
 
     @abstractmethod
+    def _preference_model(self) -> Preferences:
+        """What the family reads, the learned function of the state (the learner must be
+        trained): Ψ, a table, a linear mean, Q (:mod:`agents.policy`)."""
+
+    def _action_set(self) -> np.ndarray | None:
+        """The action vectors the family's choices stand for (None: the choices are the
+        actions)."""
+        return None
+
     def _preferences(self, states: np.ndarray) -> np.ndarray:
         """The family's input on a batch of states (the learner must be trained)."""
+        return self._preference_model().values(states)
+
+    @property
+    def policy(self) -> Policy:
+        """The learner's policy on its own (:mod:`agents.policy`): its family over its
+        current model, which acts, saves and loads without the learner. A view, not a
+        copy (learning on changes it); ``act`` without a generator draws from the
+        learner's evaluation stream (module docstring)."""
+        shape = self._trained(self.observation_shape)
+        if getattr(self, "_evaluation_rng", None) is None:
+            self._evaluation_rng = np.random.default_rng(0)
+        return Policy(
+            self.name, shape, self.family, self._preference_model(), self._action_set(),
+            rng=self._evaluation_rng,
+        )
 
     def behaviour_probabilities(self, observations: np.ndarray) -> np.ndarray:
-        """β(·|s), the policy as sampled (exploration included), ``(n, n_actions)``."""
-        preferences = self._preferences(self._checked(observations))
-        if not isinstance(self.family, DiscreteFamily):
-            raise TypeError("behaviour_probabilities is defined for discrete actions only")
-        return self.family.distribution(preferences)
+        """β(·|s), the policy as sampled (exploration included), ``(n, n_actions)``
+        (:meth:`agents.policy.Policy.behaviour_probabilities`)."""
+        return self.policy.behaviour_probabilities(observations)
 
     def act(
         self,
@@ -237,61 +263,21 @@ class Learner(ABC):
     ) -> np.ndarray:
         """Actions for a batch: drawn from β with ``rng``, or, ``deterministic``, the
         policy's mode with its ties broken uniformly at random by one uniform per row from
-        ``rng`` (``protocol.md``; :meth:`greedy`).
+        ``rng`` (``protocol.md``; :meth:`agents.policy.Policy.act`).
 
         Without ``rng`` the draws come from the run's evaluation stream after ``learn``
         (never a training stream: see the module docstring), and from a generator seeded
         with 0 after ``load``, so they are reproducible.
         """
-        observations = self._checked(observations)
-        if rng is None:
-            if getattr(self, "_evaluation_rng", None) is None:
-                self._evaluation_rng = np.random.default_rng(0)
-            rng = self._evaluation_rng
-        preferences = self._preferences(observations)
-        if deterministic:
-            return self.family.greedy(preferences, rng.random(len(observations)))[0]
-        return self.family.sample(preferences, rng)[0]
+        return self.policy.act(observations, deterministic, rng)
 
     def greedy(
         self, observations: np.ndarray, tie_uniforms: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:
         """(the deterministic actions of a batch, which rows were ties): the family's mode,
         row i's tie broken by its uniform ``tie_uniforms[i]`` in [0, 1)
-        (:mod:`agents.policies`). The bench's evaluation draws each episode's uniforms
-        from that episode's own generator (``protocol.md``)."""
-        return self.family.greedy(self._preferences(self._checked(observations)), tie_uniforms)
-
-    def _checked(self, observations: Any) -> np.ndarray:
-        """A batch of finite observations of the trained-on shape as float64, or the
-        one-line error (a NaN or an infinity would fall through the trees' splits and the
-        grids' cells to some action, as if it were a state)."""
-        shape = self._trained(self.observation_shape)
-        expected = ", ".join(["n", *map(str, shape)])
-        try:
-            array = np.asarray(observations)
-        except (TypeError, ValueError):
-            array = None
-        if array is None or array.dtype.kind not in "biuf":
-            raise ValueError(
-                f"invalid observations {shown(observations)}: expected an array of real "
-                f"numbers of shape ({expected})"
-            )
-        if array.shape[1:] != shape or array.ndim != len(shape) + 1:
-            raise ValueError(
-                f"invalid observations of shape {array.shape}: expected ({expected}), a batch "
-                "of the observations the learner was trained on"
-            )
-        if not len(array):
-            raise ValueError(
-                f"invalid observations of shape {array.shape}: expected at least one"
-            )
-        array = array.astype(np.float64, copy=False)
-        if not np.isfinite(array).all():
-            not_finite = ~np.isfinite(array)
-            row, value = int(np.argwhere(not_finite)[0][0]), array[not_finite][0]
-            raise ValueError(f"invalid observation {value} in row {row}: expected finite numbers")
-        return array
+        (:meth:`agents.policy.Policy.greedy`)."""
+        return self.policy.greedy(observations, tie_uniforms)
 
     # ----- persistence -------------------------------------------------------------
 
@@ -321,7 +307,12 @@ class Learner(ABC):
     def load(cls, path: str | os.PathLike) -> Learner:
         """The learner saved in ``path``, every field of the file checked first
         (:mod:`agents.learner_file`): a problem is one line naming the file and the field."""
-        document = read_learner_document(path)
+        return cls.from_document(path, read_learner_document(path))
+
+    @classmethod
+    def from_document(cls, path: str | os.PathLike, document: dict[str, Any]) -> Learner:
+        """The learner of a learner file's document (its own fields already checked,
+        :func:`agents.learner_file.check_learner_document`), read from ``path``."""
         if document["learner"] != cls.name:
             raise ValueError(
                 f"invalid learner file {str(path)!r}: holds {document['learner']!r}, "

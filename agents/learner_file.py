@@ -1,5 +1,6 @@
 """The learner file, format version 2: the JSON document ``Learner.save`` writes and
-``Learner.load`` reads, and the checked reading of its fields.
+``Learner.load`` reads, and the checked reading of its fields (which the policy file of
+:mod:`agents.policy` is read with too).
 
     {"format_version": 2,
      "learner": "policyboost",            # a name of agents.LEARNERS
@@ -13,7 +14,8 @@ constructor, the state by the learner's ``_restore``, which reads it through
 :class:`Fields`: types, shapes, ranges, finite numbers, and its consistency with
 ``params``, ``observation_shape`` and the numbers of actions. A problem is one
 ``ValueError`` line naming the file and the field, dotted (``state.q.weights``), and
-what was expected; nothing is returned.
+what was expected; nothing is returned. A policy file's errors say ``invalid policy
+file`` instead (the ``kind`` of :func:`file_error` and :class:`Fields`).
 """
 
 from __future__ import annotations
@@ -30,6 +32,8 @@ from pb_core.checks import is_int
 FORMAT_VERSION = 2
 KEYS = ("learner", "params", "observation_shape", "state")
 """The keys of a learner file besides ``format_version``."""
+LEARNER_FILE = "learner file"
+"""What the errors call a learner file (:func:`file_error`)."""
 SHOWN = 60
 """The longest value an error shows (a model text or a table is longer)."""
 
@@ -42,22 +46,44 @@ def shown(value: Any) -> str:
     return text if len(text) <= SHOWN else f"{text[: SHOWN - 3]}..."
 
 
-def file_error(path: str | os.PathLike, detail: str) -> ValueError:
-    """The one-line error of a learner file: ``invalid learner file 'PATH': DETAIL``."""
-    return ValueError(f"invalid learner file {str(path)!r}: {detail}")
+def file_error(path: str | os.PathLike, detail: str, kind: str = LEARNER_FILE) -> ValueError:
+    """The one-line error of a file of ``kind``: ``invalid learner file 'PATH': DETAIL``."""
+    return ValueError(f"invalid {kind} {str(path)!r}: {detail}")
 
 
-def read_learner_document(path: str | os.PathLike) -> dict[str, Any]:
-    """The document of a learner file, its own fields checked (module docstring): a JSON
-    object of the format version, the learner's name, an object of ``params``, the
-    observation shape (a list of ints >= 1) and an object ``state``."""
+def read_json_object(path: str | os.PathLike, kind: str = LEARNER_FILE) -> dict[str, Any]:
+    """The JSON object in the file ``path``, or the one-line error of a file of ``kind``
+    that is not JSON or holds something else."""
     try:
         with open(path, encoding="utf-8") as stream:
             document = json.load(stream)
     except (json.JSONDecodeError, UnicodeDecodeError) as error:
-        raise file_error(path, f"not JSON ({error})") from None
+        raise file_error(path, f"not JSON ({error})", kind) from None
     if not isinstance(document, dict):
-        raise file_error(path, f"a JSON {type(document).__name__}: expected a JSON object")
+        raise file_error(
+            path, f"a JSON {type(document).__name__}: expected a JSON object", kind
+        )
+    return document
+
+
+def read_learner_document(path: str | os.PathLike) -> dict[str, Any]:
+    """The document of a learner file, its own fields checked (:func:`check_learner_document`)."""
+    return check_learner_document(path, read_json_object(path))
+
+
+def check_observation_shape(path: str | os.PathLike, shape: Any, kind: str) -> list[int]:
+    """A file's ``observation_shape``: a list of ints >= 1."""
+    if not isinstance(shape, list) or not all(is_int(k) and k >= 1 for k in shape):
+        raise file_error(
+            path, f"observation_shape {shown(shape)}: expected a list of ints >= 1", kind
+        )
+    return shape
+
+
+def check_learner_document(path: str | os.PathLike, document: dict[str, Any]) -> dict[str, Any]:
+    """The JSON object of a learner file, its own fields checked (module docstring): the
+    format version, the learner's name, an object of ``params``, the observation shape (a
+    list of ints >= 1) and an object ``state``."""
     for key in KEYS:
         if key not in document:
             raise file_error(path, f"{key} is missing: expected the keys {', '.join(KEYS)}")
@@ -76,9 +102,7 @@ def read_learner_document(path: str | os.PathLike) -> dict[str, Any]:
         raise file_error(
             path, f"learner {shown(document['learner'])}: expected a learner's name"
         )
-    shape = document["observation_shape"]
-    if not isinstance(shape, list) or not all(is_int(k) and k >= 1 for k in shape):
-        raise file_error(path, f"observation_shape {shown(shape)}: expected a list of ints >= 1")
+    check_observation_shape(path, document["observation_shape"], LEARNER_FILE)
     for key in ("params", "state"):
         if not isinstance(document[key], dict):
             raise file_error(path, f"{key} {shown(document[key])}: expected a JSON object")
@@ -88,16 +112,20 @@ def read_learner_document(path: str | os.PathLike) -> dict[str, Any]:
 class Fields:
     """One JSON object of a learner file (``state``, or one inside it), read field by
     field, each read checked and every problem one line naming the file and the dotted
-    field (module docstring)."""
+    field (module docstring). The document itself is the object of ``name`` "" (its
+    fields are named alone)."""
 
     def __init__(
         self, path: str | os.PathLike, name: str, values: Any,
-        keys: Sequence[str] | None = None,
+        keys: Sequence[str] | None = None, kind: str = LEARNER_FILE,
     ):
-        """``keys``: the fields the object holds and no other (:meth:`only`)."""
-        self.path, self.name = path, name
+        """``keys``: the fields the object holds and no other (:meth:`only`); ``kind``:
+        what the errors call the file."""
+        self.path, self.name, self.kind = path, name, kind
         if not isinstance(values, dict):
-            raise file_error(path, f"{name} {shown(values)}: expected a JSON object")
+            raise file_error(
+                path, f"{name or 'the document'} {shown(values)}: expected a JSON object", kind
+            )
         self._values = values
         if keys is not None:
             self.only(keys)
@@ -114,13 +142,17 @@ class Fields:
                 f"{', '.join(keys)})"
             )
 
+    def field(self, key: str) -> str:
+        """The dotted name of the field ``key`` (``state.model``)."""
+        return f"{self.name}.{key}" if self.name else key
+
     def fail(self, key: str, problem: str) -> ValueError:
         """The error of the field ``key``: ``NAME.KEY PROBLEM``."""
-        return file_error(self.path, f"{self.name}.{key} {problem}")
+        return file_error(self.path, f"{self.field(key)} {problem}", self.kind)
 
     def error(self, detail: str) -> ValueError:
         """An error of the file that is not one field's (two that disagree)."""
-        return file_error(self.path, detail)
+        return file_error(self.path, detail, self.kind)
 
     def get(self, key: str) -> Any:
         if key not in self._values:
@@ -129,7 +161,7 @@ class Fields:
 
     def object(self, key: str, keys: Sequence[str] | None = None) -> Fields:
         """The JSON object in the field ``key`` (holding the fields ``keys``)."""
-        return Fields(self.path, f"{self.name}.{key}", self.get(key), keys)
+        return Fields(self.path, self.field(key), self.get(key), keys, self.kind)
 
     def integer(self, key: str, low: int, high: int | None = None) -> int:
         value = self.get(key)
@@ -146,6 +178,14 @@ class Fields:
             or not np.isfinite(value) or not low < value <= high
         ):
             raise self.fail(key, f"{shown(value)}: expected a number > {low} and <= {high}, {what}")
+        return float(value)
+
+    def finite(self, key: str, what: str) -> float:
+        """Any finite number; ``what`` says what it is."""
+        value = self.get(key)
+        if (not isinstance(value, int | float) or isinstance(value, bool)
+                or not np.isfinite(value)):
+            raise self.fail(key, f"{shown(value)}: expected a finite number, {what}")
         return float(value)
 
     def text(self, key: str, what: str) -> str:
@@ -187,7 +227,7 @@ class Fields:
         try:
             return read()
         except ValueError as error:
-            raise file_error(self.path, f"{self.name}.{key}: {error}") from None
+            raise file_error(self.path, f"{self.field(key)}: {error}", self.kind) from None
 
 
 def read_box(state: Fields) -> tuple[np.ndarray, np.ndarray]:

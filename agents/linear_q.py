@@ -39,7 +39,8 @@ class LinearQ:
         return cls(basis, int(action_space.n))
 
     def values(self, states: np.ndarray) -> np.ndarray:
-        """Q(s, ·) for a batch, shape ``(n, n_actions)``."""
+        """Q(s, ·) for a batch, shape ``(n, n_actions)``: the preferences of the ε-greedy
+        family."""
         return self.basis.features(states) @ self.weights.T
 
     def state(self) -> dict[str, Any]:
@@ -51,10 +52,13 @@ class LinearQ:
         }
 
     @classmethod
-    def from_fields(cls, q: Fields, order: int, observation_shape: tuple[int, ...]) -> LinearQ:
-        """The inverse of :meth:`state`, from a learner file's ``q`` (its every field
-        checked): the basis of ``order`` (the learner's ``params.order``) over the bounds
-        of a one-dimensional observation, and a row of weights per action."""
+    def from_fields(
+        cls, q: Fields, order: int | None, observation_shape: tuple[int, ...]
+    ) -> LinearQ:
+        """The inverse of :meth:`state`, from a file's ``q`` (its every field checked): the
+        basis of ``order`` (a learner file's ``params.order``; None: the order saved, as a
+        policy file has no other) over the bounds of a one-dimensional observation, and a
+        row of weights per action."""
         q.only(("low", "high", "order", "weights"))
         shape = list(observation_shape)
         if len(shape) != 1:
@@ -68,9 +72,9 @@ class LinearQ:
         if not (high > low).all():
             raise q.fail("high", f"{high.tolist()}: expected above {q.name}.low {low.tolist()}")
         saved_order = q.integer("order", 0)
-        if saved_order != order:
+        if order is not None and saved_order != order:
             raise q.fail("order", f"{saved_order}: expected {order}, params.order")
-        basis = q.checked("order", lambda: FourierBasis(low, high, order))
+        basis = q.checked("order", lambda: FourierBasis(low, high, saved_order))
         weights = q.array(
             "weights", ("n_actions", basis.n_features),
             f"a row per action of the {basis.n_features} basis features",
@@ -86,5 +90,5 @@ class LinearQPolicy:
 
     q: LinearQ | None
 
-    def _preferences(self, states: np.ndarray) -> np.ndarray:
-        return self._trained(self.q).values(states)
+    def _preference_model(self) -> LinearQ:
+        return self._trained(self.q)

@@ -55,35 +55,20 @@ import numpy as np
 from agents.base import BatchLearner
 from agents.learner_file import Fields, read_box
 from agents.policies import GaussianFamily, GibbsFamily, is_bounded_vector_box, softmax
+from agents.representations import (
+    Grid,
+    GridTable,
+    LinearMean,
+    linear_features,
+    read_grid_table,
+    read_linear_mean,
+)
 from agents.spaces import check_box_observations, is_discrete_from_zero
 from pb_core.checks import check_number, check_positive_int
 from pb_core.trajectory import Trajectory
 
 MAX_TABLE_ENTRIES = 10_000_000
 """The largest table (cells × actions) REINFORCE builds: 80 MB of float64 preferences."""
-
-
-class Grid:
-    """A regular grid of ``bins`` cells per dimension over ``[low, high]``."""
-
-    def __init__(self, low: np.ndarray, high: np.ndarray, bins: int):
-        self.low = np.asarray(low, dtype=np.float64).reshape(-1)
-        self.high = np.asarray(high, dtype=np.float64).reshape(-1)
-        if not (np.isfinite(self.low).all() and np.isfinite(self.high).all()):
-            raise ValueError(
-                f"invalid bounds [{self.low}, {self.high}]: a grid needs finite bounds"
-            )
-        if self.low.shape != self.high.shape or not (self.high > self.low).all():
-            raise ValueError(f"invalid bounds [{self.low}, {self.high}]: expected high > low")
-        self.bins = int(bins)
-        self.n_cells = self.bins ** len(self.low)  # a Python int: no overflow
-        self._strides = self.bins ** np.arange(len(self.low), dtype=np.int64)
-
-    def cells(self, states: np.ndarray) -> np.ndarray:
-        """The cell index of every state of a batch ``(n, d)``."""
-        scaled = (np.asarray(states, dtype=np.float64) - self.low) / (self.high - self.low)
-        index = np.clip(np.floor(scaled * self.bins).astype(np.int64), 0, self.bins - 1)
-        return index @ self._strides
 
 
 def reinforce_update(
@@ -108,12 +93,6 @@ def reinforce_update(
         score[steps, a] += weight
         np.add.at(gradient, c, advantage * score)
     preferences += (step_size / m) * gradient
-
-
-def linear_features(states: np.ndarray) -> np.ndarray:
-    """φ(s) = (s, 1) for a batch ``(n, d)``."""
-    states = np.asarray(states, dtype=np.float64).reshape(len(states), -1)
-    return np.column_stack((states, np.ones(len(states))))
 
 
 def linear_gaussian_update(
@@ -171,11 +150,12 @@ class Reinforce(BatchLearner):
 
     # ----- the policy --------------------------------------------------------------
 
-    def _preferences(self, states: np.ndarray) -> np.ndarray:
-        """θ[c(s), ·], the table rows of the states' cells, or μ(s) = W·φ(s)."""
+    def _preference_model(self) -> GridTable | LinearMean:
+        """θ[c(s), ·], the table rows of the states' cells, or μ(s) = W·φ(s)
+        (:mod:`agents.representations`), over the learner's own arrays."""
         if self.weights is not None:
-            return linear_features(states) @ self.weights.T
-        return self.preferences[self._trained(self.grid).cells(states)]
+            return LinearMean(self.weights)
+        return GridTable(self._trained(self.grid), self.preferences)
 
     # ----- learning ----------------------------------------------------------------
 
@@ -248,45 +228,23 @@ class Reinforce(BatchLearner):
             return {
                 "action_low": self.family.low.tolist(),
                 "action_high": self.family.high.tolist(),
-                "weights": self.weights.tolist(),
+                **LinearMean(self.weights).state(),
             }
-        return {
-            "low": self._trained(self.grid).low.tolist(),
-            "high": self.grid.high.tolist(),
-            "preferences": self.preferences.tolist(),
-        }
+        return self._preference_model().state()
 
     def _restore(self, state: Fields) -> None:
         """The saved policy (:meth:`_state`), its every field checked: the action box and
         W over the observation's features (continuous actions), or the grid's bounds and
-        its table of a row per cell (discrete)."""
+        its table of a row per cell (discrete; :mod:`agents.representations`)."""
         shape = list(self.observation_shape)
-        width = int(np.prod(shape))
         if "weights" in state or "action_low" in state:
             state.only(("action_low", "action_high", "weights"))
             low, high = read_box(state)
-            self.weights = state.array(
-                "weights", (len(low), width + 1),
-                f"a row per action dimension of {state.name}.action_low, of a weight per "
-                f"value of observation_shape {shape} and a constant",
-            )
+            self.weights = read_linear_mean(
+                state, shape, len(low), f"{state.name}.action_low"
+            ).weights
             self._linear_policy(low, high)
             return
         state.only(("low", "high", "preferences"))
-        if len(shape) != 1:
-            raise state.error(
-                f"observation_shape {shape}: expected one dimension, the vector a grid is over"
-            )
-        bounds = f"per value of observation_shape {shape}"
-        low = state.array("low", (width,), f"the grid's lower bound {bounds}")
-        high = state.array("high", (width,), f"the grid's upper bound {bounds}")
-        if not (high > low).all():
-            raise state.fail(
-                "high", f"{high.tolist()}: expected above {state.name}.low {low.tolist()}"
-            )
-        self.grid = Grid(low, high, self.bins)
-        self.preferences = state.array(
-            "preferences", (self.grid.n_cells, "n_actions"),
-            f"a row of preferences per cell of the grid (params.bins {self.bins} per value of "
-            f"observation_shape {shape})",
-        )
+        table = read_grid_table(state, shape, self.bins, "params.bins")
+        self.grid, self.preferences = table.grid, table.table

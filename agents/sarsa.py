@@ -195,25 +195,10 @@ class SarsaLambda(LinearQPolicy, Learner):
             )
         return spaces.Discrete(len(vectors))
 
-    def act(
-        self,
-        observations: np.ndarray,
-        deterministic: bool = False,
-        rng: np.random.Generator | None = None,
-    ) -> np.ndarray:
-        """The chosen actions; with ``action_set``, the listed action vectors."""
-        return self._played(super().act(observations, deterministic, rng))
-
-    def greedy(
-        self, observations: np.ndarray, tie_uniforms: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """The greedy choices, as :meth:`act` plays them, and which rows were ties."""
-        choices, tied = super().greedy(observations, tie_uniforms)
-        return self._played(choices), tied
-
-    def _played(self, choices: np.ndarray) -> np.ndarray:
-        """The actions of the choices: with ``action_set``, the listed action vectors."""
-        return choices if self._action_vectors is None else self._action_vectors[choices]
+    def _action_set(self) -> np.ndarray | None:
+        """With ``action_set``, the listed action vectors: what the policy plays for its
+        choices (and what ``act`` and ``greedy`` return)."""
+        return self._action_vectors
 
     def _iteration(
         self, env: Any, rng: np.random.Generator, reset_seed: int | None

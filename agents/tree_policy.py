@@ -52,8 +52,8 @@ from agents.policies import (
     is_bounded_vector_box,
 )
 from agents.spaces import is_discrete_from_zero
-from agents.trees.model_text import model_feature_infos
 from agents.trees.potential import TreePotential, VectorTreePotential, action_feature_columns
+from agents.trees.saved import read_action_columns, read_discrete_potential, read_vector_potential
 from pb_core.checks import check_choice, check_number, check_positive_int
 
 
@@ -212,8 +212,8 @@ class TreePolicyLearner(BatchLearner):
         else:
             self.potential.fit_tree(states, actions, labels, step_size=step_size, seed=seed)
 
-    def _preferences(self, states: np.ndarray) -> np.ndarray:
-        return self._trained(self.potential).values(states)
+    def _preference_model(self) -> TreePotential | VectorTreePotential:
+        return self._trained(self.potential)
 
     def _state(self) -> dict[str, Any]:
         potential = self._trained(self.potential)
@@ -221,68 +221,34 @@ class TreePolicyLearner(BatchLearner):
             return {
                 "action_low": self.family.low.tolist(),
                 "action_high": self.family.high.tolist(),
-                "models": potential.model_strings(),
+                **potential.state(),
             }
-        columns = potential.action_columns
-        return {
-            "n_actions": potential.n_actions,
-            "action_columns": None if columns is None else columns.tolist(),
-            "model": potential.model_string(),
-        }
+        return potential.state()
 
     def _restore(self, state: Fields) -> None:
-        """The saved potential (:meth:`_state`), its every field checked: the box and one
-        model per action dimension over the observation (continuous actions), or the
-        number of actions, the action feature columns and the one model over the
-        observation, those columns and the action (discrete)."""
+        """The saved potential (:meth:`_state`; :mod:`agents.trees.saved`), its every field
+        checked: the box and one model per action dimension over the observation
+        (continuous actions), or the number of actions, the action feature columns (those
+        of ``params.action_features``) and the one model over the observation, those
+        columns and the action (discrete)."""
         shape = list(self.observation_shape)
-        width = int(np.prod(shape))
         if "models" in state or "action_low" in state:
             state.only(("action_low", "action_high", "models"))
             low, high = read_box(state)
-            models = state.get("models")
-            if (not isinstance(models, list) or len(models) != len(low)
-                    or not all(isinstance(text, str) for text in models)):
-                given = (f"a list of {len(models)}" if isinstance(models, list)
-                         else shown(models))
-                raise state.fail(
-                    "models", f"{given}: expected a list of {len(low)} LightGBM model texts, "
-                    f"one per action dimension of {state.name}.action_low"
-                )
-            for text in models:
-                self._check_model_width(
-                    state, "models", text, width, f"the {width} values of observation_shape {shape}"
-                )
-            self._continuous_policy(low, high)
-            state.checked("models", lambda: self.potential.load_model_strings(models))
+            self.potential = read_vector_potential(
+                state, shape, len(low), f"{state.name}.action_low", 0.0,
+                **self._tree_settings("gaussian"),
+            )
+            self.family = GaussianFamily(self.width, low, high, self.epsilon)
             return
         state.only(("n_actions", "action_columns", "model"))
         n_actions = state.integer("n_actions", 1)
-        columns = self._saved_columns(state, n_actions, width)
-        text = state.text("model", "the LightGBM model text of the trees")
-        block = 0 if columns is None else columns.shape[1]
-        infos = self._check_model_width(
-            state, "model", text, block + width + 1,
-            ("" if columns is None else f"the {block} action features, ")
-            + f"the {width} values of observation_shape {shape} and the action",
+        columns = self._saved_columns(state, n_actions, int(np.prod(shape)))
+        self.potential = read_discrete_potential(
+            state, shape, n_actions, columns, self.initial_potential,
+            **self._tree_settings("gibbs"),
         )
-        if infos is not None:
-            check_action_categories(state, infos[-1], n_actions)
-        self._discrete_policy(n_actions, columns)
-        state.checked("model", lambda: self.potential.load_model_string(text))
-
-    @staticmethod
-    def _check_model_width(
-        state: Fields, key: str, text: str, n_features: int, what: str
-    ) -> list[str] | None:
-        """The ``feature_infos`` of a saved model text (None for the empty text of no
-        tree), which must be over ``n_features`` features."""
-        if not text:
-            return None
-        infos = state.checked(key, lambda: model_feature_infos(text))
-        if len(infos) != n_features:
-            raise state.fail(key, f"over {len(infos)} features: expected {n_features}, {what}")
-        return infos
+        self.family = GibbsFamily(self.epsilon, self.sampling)
 
     def _saved_columns(self, state: Fields, n_actions: int, width: int) -> np.ndarray | None:
         """A learner file's ``action_columns``: None as ``params.action_features`` is None,
@@ -298,10 +264,7 @@ class TreePolicyLearner(BatchLearner):
                        f"the columns of params.action_features {shown(self.action_features)}")
                 )
             return None
-        what = f"{n_actions} rows of column indices in [-1, {width})"
-        columns = state.array("action_columns", (n_actions, "k"), what, integer=True)
-        if (columns < -1).any() or (columns >= width).any():
-            raise state.fail("action_columns", f"{shown(saved)}: expected {what}")
+        columns = read_action_columns(state, n_actions, width)
         if isinstance(self.action_features, list) and not np.array_equal(
             columns, action_feature_columns(self.action_features, n_actions, width)
         ):
@@ -310,30 +273,6 @@ class TreePolicyLearner(BatchLearner):
                 f"params.action_features {shown(self.action_features)}"
             )
         return columns
-
-
-def check_action_categories(state: Fields, info: str, n_actions: int) -> None:
-    """``state.n_actions`` is the number of actions the model was fitted over.
-
-    Its first tree was fitted to trajectories of Ψ0, a constant potential under which
-    every action is equally likely, so the categories of the action feature that LightGBM
-    kept from that data (:func:`agents.trees.model_text.model_feature_infos`) go up to the last
-    action (``none``: the feature took one value, which says nothing of the count).
-    """
-    if info == "none":
-        return
-    try:
-        categories = [int(c) for c in info.split(":")]
-    except ValueError:
-        raise state.fail(
-            "model", f"its last feature is {info!r}: expected the categorical action"
-        ) from None
-    actions = max(categories) + 1
-    if actions != n_actions:
-        raise state.fail(
-            "n_actions", f"{n_actions}: expected {actions}, the actions its {state.name}.model "
-            f"was fitted over (its action feature's categories 0..{actions - 1})"
-        )
 
 
 def check_action_features(value: Any) -> str | list[list[int]] | None:

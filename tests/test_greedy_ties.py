@@ -5,8 +5,8 @@ random, drawn from the evaluation episode's own tie generator."""
 import numpy as np
 
 import pb_envs
-from agents.base import Learner
 from agents.policies import GibbsFamily
+from agents.policy import Policy
 from pb_bench.evaluation import (
     TIE_BLOCK,
     EpisodeTies,
@@ -20,36 +20,24 @@ JUNCTION = {"env_id": pb_envs.PACMAN_ID, "env_kwargs": {"decision": "junction"},
             "episodes": 30, "seed": 1_000_000}
 
 
-class ConstantPreferences(Learner):
-    """A Gibbs policy whose preferences are equal for every action (NPPG's on Ms. Pac-Man
-    before its labels move Ψ), on observations of ``shape``."""
+class ConstantPreferences:
+    """Preferences equal for every action (NPPG's on Ms. Pac-Man before its labels move
+    Ψ)."""
 
-    name = "constant"
-    n_trajectories = 1
-
-    def __init__(self, n_actions: int = 5, shape: tuple[int, ...] = (25,)):
-        self.family = GibbsFamily()
+    def __init__(self, n_actions: int):
         self.n_actions = n_actions
-        self.observation_shape = shape
 
-    def _start(self, env, rngs):
-        raise NotImplementedError
-
-    def _iteration(self, env, rng, reset_seed):
-        raise NotImplementedError
-
-    def _preferences(self, states):
+    def values(self, states):
         return np.zeros((len(states), self.n_actions))
 
-    def _state(self):
-        return {}
 
-    def _restore(self, state):
-        return None
+def constant_policy(n_actions: int = 5, shape: tuple[int, ...] = (25,)) -> Policy:
+    """A Gibbs policy over constant preferences, on observations of ``shape``."""
+    return Policy("constant", shape, GibbsFamily(), ConstantPreferences(n_actions))
 
 
 def test_a_constant_policy_plays_ms_pacman_like_uniformly_random_junction_play():
-    constant = evaluate(**JUNCTION, make_decide=learner_policy(ConstantPreferences()),
+    constant = evaluate(**JUNCTION, make_decide=learner_policy(constant_policy()),
                         modes=("greedy",))["greedy"]
     random = evaluate(**JUNCTION, make_decide=controller_policy("random", pb_envs.PACMAN_ID),
                       modes=("greedy",))["greedy"]
@@ -58,7 +46,7 @@ def test_a_constant_policy_plays_ms_pacman_like_uniformly_random_junction_play()
     assert 0.8 * random["mean"] < constant["mean"] < 1.25 * random["mean"]
 
     def first_maximiser(env, mode, seed, ties):
-        learner = ConstantPreferences()
+        learner = constant_policy()
         return lambda states, rows: (learner.greedy(states, np.zeros(len(states)))[0], None, None)
 
     # The rule this replaces, the first maximiser: she always goes UP (70 points).
@@ -68,7 +56,7 @@ def test_a_constant_policy_plays_ms_pacman_like_uniformly_random_junction_play()
 
 
 def test_the_same_seed_gives_the_same_evaluation():
-    policy = learner_policy(ConstantPreferences())
+    policy = learner_policy(constant_policy())
     first = evaluate(**{**JUNCTION, "episodes": 8}, make_decide=policy)
     assert evaluate(**{**JUNCTION, "episodes": 8}, make_decide=policy) == first
     other = evaluate(**{**JUNCTION, "episodes": 8, "seed": 2_000_000}, make_decide=policy)
@@ -94,7 +82,7 @@ def test_each_episode_draws_its_ties_from_its_own_seed_whatever_runs_beside_it()
 
 
 def test_act_deterministic_breaks_ties_from_its_generator():
-    learner = ConstantPreferences(n_actions=4, shape=(2,))
+    learner = constant_policy(n_actions=4, shape=(2,))
     states = np.zeros((40000, 2))
     actions = learner.act(states, deterministic=True, rng=np.random.default_rng(7))
     # 40,000 tied rows: a standard error of 0.0022 per frequency.

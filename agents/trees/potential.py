@@ -304,6 +304,15 @@ class TreePotential(_TreeSettings):
         """All trees as one LightGBM model (empty string before the first tree)."""
         return self._forest.model_string()
 
+    def state(self) -> dict:
+        """What a file keeps of Ψ besides Ψ0 (:mod:`agents.trees.saved` reads it back)."""
+        columns = self.action_columns
+        return {
+            "n_actions": self.n_actions,
+            "action_columns": None if columns is None else columns.tolist(),
+            "model": self.model_string(),
+        }
+
     def load_model_string(self, text: str) -> None:
         """Restore the trees written by :meth:`model_string`."""
         forest = Forest()
@@ -379,6 +388,10 @@ class VectorTreePotential(_TreeSettings):
     def model_strings(self) -> list[str]:
         """One LightGBM model per dimension (empty strings before the first iteration)."""
         return [forest.model_string() for forest in self._forests]
+
+    def state(self) -> dict:
+        """What a file keeps of Ψ besides Ψ0 and the action box (:mod:`agents.trees.saved`)."""
+        return {"models": self.model_strings()}
 
     def load_model_strings(self, texts: list[str]) -> None:
         """Restore the forests written by :meth:`model_strings`."""
