@@ -112,9 +112,9 @@ def main() -> None:
         document = read_result(Path(args.results) / cell["path"])
         config = document["config"]
         evaluation = config["evaluation"]
-        learner = agents.load(Path(args.results) / cell["policy_file"])
+        policy = agents.load_policy(Path(args.results) / cell["policy_file"])
         clock = time.perf_counter()
-        scores = both_rules(learner, config)
+        scores = both_rules(policy, config)
         seconds = time.perf_counter() - clock
         old, new = scores["old"]["mean"], scores["new"]["mean"]
         row = f"{config['label']} ({config['protocol']})"

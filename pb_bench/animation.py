@@ -150,12 +150,12 @@ def write_game_gif(game: Game, path: str | os.PathLike) -> None:
     write_atomically(path, lambda stream: stream.write(data))
 
 
-def learner_policy(learner: Any, seed: int) -> Policy:
-    """A trained learner's greedy action, the leaderboard's headline policy, in the game
-    reset with ``seed``: its ties broken by that game's own tie generator
-    (:func:`pb_bench.evaluation.tie_generator`, ``protocol.md``)."""
+def learner_policy(policy: Any, seed: int) -> Policy:
+    """A learned policy's greedy action (:class:`agents.policy.Policy`, or a learner), the
+    leaderboard's headline policy, in the game reset with ``seed``: its ties broken by that
+    game's own tie generator (:func:`pb_bench.evaluation.tie_generator`, ``protocol.md``)."""
     rng = tie_generator(seed)
-    return lambda observations: learner.act(observations, deterministic=True, rng=rng)
+    return lambda observations: policy.act(observations, deterministic=True, rng=rng)
 
 
 def best_pacman_cell(results: Results) -> pd.Series | None:
@@ -182,13 +182,13 @@ def pacman_gif(results: Results, path: str | os.PathLike) -> str | None:
         return None
     config = read_result(results.root / cell["path"])["config"]
     first = config["evaluation"]["seed"]
-    learner = agents.load(results.root / cell["policy_file"])
+    policy = agents.load_policy(results.root / cell["policy_file"])
     seeds = range(first, first + CANDIDATE_GAMES)
-    scores = [play_ticks(learner_policy(learner, seed), seed, **config["env_kwargs"],
+    scores = [play_ticks(learner_policy(policy, seed), seed, **config["env_kwargs"],
                          every=0).score for seed in seeds]
     ranked = sorted(zip(scores, seeds, strict=True))
     _, seed = ranked[(len(ranked) - 1) // 2]
-    game = play_ticks(learner_policy(learner, seed), seed, **config["env_kwargs"])
+    game = play_ticks(learner_policy(policy, seed), seed, **config["env_kwargs"])
     write_game_gif(game, path)
     ending = "clears the level" if game.cleared else "ends without clearing the level"
     return (

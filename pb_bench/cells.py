@@ -8,8 +8,9 @@ it (:mod:`pb_bench.evaluation`) after every ``evaluation.every``-th iteration an
 the last. Its history is the learner's per-iteration records; its ``env_steps`` the
 training steps (evaluation steps are not counted). A cell of a figure with
 ``expected_reward`` also records Figure 5's normalised expected reward per iteration
-(:mod:`pb_bench.expected_reward`); one with ``save_policies`` returns the final learner
-(``learner.save``'s JSON text) for the runner to store beside the result.
+(:mod:`pb_bench.expected_reward`); one with ``save_policies`` returns the final policy
+(``learner.policy.save``'s JSON text, :mod:`agents.policy`) for the runner to store
+beside the result.
 
 A **controller** cell evaluates the reference controller once, at iteration 0; it has
 one way to play, so its stochastic evaluation is its greedy one. The **optimum** cell
@@ -95,7 +96,7 @@ def _run_learner(cell: Cell) -> tuple[dict[str, Any], str | None]:
         if record.iteration % evaluation["every"] == 0 or record.iteration == iterations:
             evaluations.append({"iteration": record.iteration, **evaluate(
                 env_id, env_kwargs, evaluation["episodes"], evaluation["seed"],
-                learner_policy(trained),
+                learner_policy(trained.policy),
             )})
 
     metric, higher = metric_of(env_id)
@@ -108,7 +109,7 @@ def _run_learner(cell: Cell) -> tuple[dict[str, Any], str | None]:
     if cell.save_policy:
         with tempfile.TemporaryDirectory() as folder:
             path = os.path.join(folder, "policy.json")
-            learner.save(path)
+            learner.policy.save(path)
             policy = Path(path).read_text(encoding="utf-8")
     return {
         "metric": metric, "higher_is_better": higher,

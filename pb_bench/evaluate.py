@@ -3,8 +3,9 @@ would get.
 
 ``--agent`` names the agent, one of:
 
-- **a saved learner**: a path to a file written by ``learner.save`` (``pb-bench train``,
-  or a leaderboard cell's ``.policy.json``), read with ``agents.load``;
+- **a saved policy**: a path to a file written by ``learner.save`` (``pb-bench train``)
+  or ``learner.policy.save`` (a leaderboard cell's ``.policy.json``), read with
+  ``agents.load_policy``;
 - **``module:name``**: ``name`` (dots allowed, ``module:Class.attr``) in the importable
   module ``module`` (the current directory is importable), which is
   - a **class**: the controller protocol's ``Class(env, seed=...)`` (``seed`` passed if
@@ -185,10 +186,10 @@ def agent_policy(spec: str) -> tuple[str, MakeDecide]:
     a ``module:name`` agent are checked (:func:`check_actions`)."""
     if Path(spec).is_file():
         try:
-            learner = agents.load(spec)
+            policy = agents.load_policy(spec)
         except OSError as error:
             raise ValueError(f"invalid agent {spec!r}: cannot read it ({error})") from None
-        return f"{learner.name} ({Path(spec).name})", learner_policy(learner)
+        return f"{policy.learner} ({Path(spec).name})", learner_policy(policy)
     value = _attribute(spec)
     if inspect.isclass(value):
         takes_seed = "seed" in inspect.signature(value).parameters

@@ -9,7 +9,7 @@ training run resets with), so every policy meets the same starts (and, in Ms. Pa
 the same ghost generator). Two modes:
 
 - ``greedy`` (the headline; ``protocol.md``): the deterministic policy, the mode of a
-  learner's policy (:meth:`agents.base.Learner.greedy`: the greedy action, the Gaussian
+  learned policy (:meth:`agents.policy.Policy.greedy`: the greedy action, the Gaussian
   mean). Where several actions share the maximal preference, one of them is taken
   uniformly at random by a uniform from the episode's own tie generator
   (:class:`EpisodeTies`: episode k, the k-th row, has the seed ``seed + k``, the
@@ -44,8 +44,8 @@ from typing import Any
 
 import numpy as np
 
-from agents.base import Learner
 from agents.episodes import Decide, run_episodes
+from agents.policy import Policy
 from pb_bench.controllers import make_controller
 from pb_bench.envs import evaluation_env
 from pb_core.checks import check_positive_int, check_seed
@@ -168,21 +168,22 @@ def evaluate(
     return results
 
 
-def learner_policy(learner: Learner) -> MakeDecide:
-    """A trained learner's policy: its mode with the episodes' tie-breaks (recorded), or
+def learner_policy(policy: Policy) -> MakeDecide:
+    """A learned policy (:class:`agents.policy.Policy`, or any object with its ``greedy``
+    and ``act``: a learner too): its mode with the episodes' tie-breaks (recorded), or
     ``act`` drawing from a fresh generator."""
 
     def make_decide(env: Any, mode: str, seed: int, ties: EpisodeTies) -> Decide:
         if mode == "greedy":
 
             def greedy(states: np.ndarray, rows: np.ndarray) -> tuple[np.ndarray, None, None]:
-                actions, tied = learner.greedy(states, ties.uniforms(rows))
+                actions, tied = policy.greedy(states, ties.uniforms(rows))
                 ties.record(tied)
                 return actions, None, None
 
             return greedy
         rng = np.random.default_rng(seed)
-        return lambda states, rows: (learner.act(states, deterministic=False, rng=rng), None, None)
+        return lambda states, rows: (policy.act(states, deterministic=False, rng=rng), None, None)
 
     return make_decide
 

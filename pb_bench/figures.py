@@ -399,12 +399,12 @@ def policies_figure(choices: list[tuple[pd.Series, pd.Series]], results: Results
     panels = [(OPTIMUM_LINE, env, *optimum_map(env), (*ACTION_COLOURS[env], SEVERAL_OPTIMAL))
               for env in envs]
     for row, cell in choices:
-        learner = agents.load(_policy_path(results, cell))
+        policy = agents.load_policy(_policy_path(results, cell))
         kept = "" if cell["kept"] == cell["seeds"] else f" ({cell['kept']} of {cell['seeds']} kept)"
         title = (f"{ENV_NAMES[row['env_id']]} · {row['label']}, {row['protocol']} protocol\n"
                  f"seed {cell['seed']}{kept}: {cell['final']:.1f} steps")
         panels.append(((row["label"], row["protocol"]), row["env_id"],
-                       *greedy_map(learner.act, row["env_id"]), title,
+                       *greedy_map(policy.act, row["env_id"]), title,
                        ACTION_COLOURS[row["env_id"]]))
     names = [OPTIMUM_LINE, *sorted({(row["label"], row["protocol"]) for row, _ in choices})]
     with mpl.rc_context(_rc()):

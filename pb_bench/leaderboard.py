@@ -85,11 +85,11 @@ def results_lock(results_dir: Path) -> Iterator[None]:
 
 def kept_policy_problem(results_dir: Path, document: dict) -> str | None:
     """Why the policy file a done cell kept (``policy_file``) cannot be loaded, a truncated
-    or damaged copy; None when it loads with ``agents.load`` or the cell keeps none."""
+    or damaged copy; None when it loads with ``agents.load_policy`` or the cell keeps none."""
     if "policy_file" not in document:
         return None
     try:
-        agents.load(results_dir / document["policy_file"])
+        agents.load_policy(results_dir / document["policy_file"])
     except Exception as error:  # whatever stops it loading, the kept policy is of no use
         detail = str(error).splitlines()[0] if str(error) else type(error).__name__
         return f"its kept policy {document['policy_file']!r} cannot be loaded ({detail})"

@@ -4,9 +4,13 @@ Layout. One JSON file per cell, ``<results_dir>/<figure>/<hash>.json`` (default
 ``results_dir``: :data:`DEFAULT_RESULTS_DIR`, ``leaderboard/results``), ``hash`` being
 :func:`config_hash` of the cell's config: the first 16 hex digits of the SHA-256 of its
 canonical JSON (keys sorted, separators ``(",", ":")``). A figure that keeps its
-policies (``save_policies``) stores a learner cell's final learner beside it,
-``<figure>/<hash>.policy.json`` (``agents.load`` reads it), and the result names it in
-``policy_file``, relative to ``results_dir``. The format (version 1), its reader and
+policies (``save_policies``) stores a learner cell's final policy beside it,
+``<figure>/<hash>.policy.json``: what ``learner.policy.save`` writes, the policy file of
+:mod:`agents.policy` (the family and its preferences, no hyperparameters or training
+state: the result's config holds those), and the result names it in ``policy_file``,
+relative to ``results_dir``. ``agents.load_policy`` reads it, and also the learner files
+(``learner.save``) that the cells kept before policy files existed, as the committed
+leaderboard's are. The format (version 1), its reader and
 its checks are :mod:`pb_bench.report_data`'s (:func:`read_result`).
 
 Writing. Files are written to a temporary name beside their target and renamed

@@ -127,11 +127,16 @@ def test_a_saved_policy_is_the_cells_final_policy(smoke):
     cell = next(c for c in expand("smoke", ["fig4"]) if c.save_policy
                 and c.config["env_id"] == CORRIDOR and c.config["label"] == "NPPG (tuned)")
     document = read_result(result_path(results, cell.config))
-    learner = agents.load(results / document["policy_file"])
-    assert learner.get_params() == cell.config["params"]
+    # The kept file is the final learner's policy file: its learner and family are the
+    # cell's (the hyperparameters stay in the result's config).
+    policy = agents.load_policy(results / document["policy_file"])
+    params = cell.config["params"]
+    assert policy.learner == cell.config["learner"] == "nppg"
+    assert (policy.family.epsilon, policy.family.sampling) == (
+        params["epsilon"], params["sampling"])
     evaluation = cell.config["evaluation"]
     again = evaluate(CORRIDOR, {}, evaluation["episodes"], evaluation["seed"],
-                     learner_policy(learner))
+                     learner_policy(policy))
     final = document["evaluations"][-1]
     assert again == {"greedy": final["greedy"], "stochastic": final["stochastic"]}
 
@@ -189,7 +194,7 @@ def test_a_resumed_run_runs_again_a_cell_whose_kept_policy_is_truncated(smoke, t
     assert (summary.ran, summary.skipped, summary.failed) == (1, len(before) - 1, [])
     (line,) = capsys.readouterr().err.strip().splitlines()
     assert line.startswith(f"pb-bench leaderboard: cell {cell_name(cell)}: its kept policy "
-                           f"'fig4/{policy.name}' cannot be loaded (invalid learner file ")
+                           f"'fig4/{policy.name}' cannot be loaded (invalid policy file ")
     assert line.endswith("; running the cell again")
     assert policy.read_bytes() == whole
     after = result_files(results / "fig4")
