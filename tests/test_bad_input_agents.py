@@ -10,6 +10,7 @@ import re
 import gymnasium as gym
 import numpy as np
 import pytest
+from file_edits import REMOVE, with_edit
 from gymnasium import spaces
 from gymnasium.vector import AutoresetMode
 
@@ -404,23 +405,6 @@ def saved(tmp_path_factory):
         learner.save(path)
         files[kind] = json.loads(path.read_text())
     return files
-
-
-REMOVE = object()
-
-
-def with_edit(document, field, value):
-    """A copy of ``document`` with the dotted ``field`` set to ``value`` (or removed)."""
-    copy = json.loads(json.dumps(document))
-    *parents, last = field.split(".")
-    holder = copy
-    for parent in parents:
-        holder = holder[parent]
-    if value is REMOVE:
-        del holder[last]
-    else:
-        holder[last] = value(holder[last]) if callable(value) else value
-    return copy
 
 
 COMMON_EDITS = [

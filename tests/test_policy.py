@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from file_edits import REMOVE, with_edit
 
 import agents
 import pb_envs
@@ -165,23 +166,6 @@ def documents(trained, tmp_path_factory):
         learner.policy.save(folder / f"{kind}.json")
         saved[kind] = json.loads((folder / f"{kind}.json").read_text())
     return saved
-
-
-REMOVE = object()
-
-
-def with_edit(document, field, value):
-    """A copy of ``document`` with the dotted ``field`` set to ``value`` (or removed)."""
-    copy = json.loads(json.dumps(document))
-    *parents, last = field.split(".")
-    holder = copy
-    for parent in parents:
-        holder = holder[parent]
-    if value is REMOVE:
-        del holder[last]
-    else:
-        holder[last] = value(holder[last]) if callable(value) else value
-    return copy
 
 
 EDITS = {
