@@ -1,7 +1,7 @@
 """NPPG, non-parametric policy gradient (Kersting & Driessens 2008; paper section 2.3).
 
 The policy is g(Ψ(s, ·)) for a potential Ψ = Σ_t η_t h_t of LightGBM regression trees,
-the same merged potential as PolicyBoost's (:mod:`agents.potential`), from Ψ0 = 0. It
+the same merged potential as PolicyBoost's (:mod:`agents.trees.potential`), from Ψ0 = 0. It
 differs from PolicyBoost in its gradient: the policy gradient theorem's
 
     ∇_Ψ ρ(π_Ψ) = ∫ d^π(s) Σ_a Q^π(s, a) ∇_Ψ π_Ψ(a|s) ds        (section 2.3)
@@ -41,10 +41,9 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from agents.policies import SAMPLINGS, DifferentiableFamily, GibbsFamily
-from agents.potential import TreePotential, VectorTreePotential
-from agents.tree_policy import TreePolicyLearner, check_action_features
-from pb_core.checks import check_choice, check_number, check_positive_int
+from agents.policies import DifferentiableFamily
+from agents.tree_policy import TreePolicyLearner
+from pb_core.checks import check_number, check_positive_int
 from pb_core.trajectory import Trajectory
 
 
@@ -92,7 +91,7 @@ class NPPG(TreePolicyLearner):
       give examples;
     - ``n_trajectories`` m (50), sampled per iteration;
     - ``tree_depth`` (100), ``min_leaf_fraction`` (0.005), ``prune_fraction`` (0),
-      ``num_threads`` (1): the trees, with PolicyBoost's defaults (:mod:`agents.potential`);
+      ``num_threads`` (1): the trees, with PolicyBoost's defaults (:mod:`agents.trees.potential`);
     - ``action_features`` (None): as PolicyBoost's (:mod:`agents.tree_policy`).
     """
 
@@ -115,22 +114,14 @@ class NPPG(TreePolicyLearner):
         num_threads: int = 1,
     ):
         self.step_size = check_number("step_size", step_size, 0.0, open_low=True)
-        self.epsilon = check_number("epsilon", epsilon, 0.0, 1.0)
-        self.width = check_number("width", width, 0.0, open_low=True)
+        self._set_tree_hyperparameters(
+            epsilon, sampling, width, tree_depth, min_leaf_fraction, prune_fraction,
+            action_features, num_threads,
+        )
         self.stationary_rate = check_number(
             "stationary_rate", stationary_rate, 0.0, 1.0, open_low=True
         )
         self.n_trajectories = check_positive_int("n_trajectories", n_trajectories)
-        self.tree_depth = check_positive_int("tree_depth", tree_depth)
-        self.min_leaf_fraction = check_number(
-            "min_leaf_fraction", min_leaf_fraction, 0.0, 1.0, open_low=True
-        )
-        self.prune_fraction = check_number("prune_fraction", prune_fraction, 0.0, 0.9)
-        self.num_threads = check_positive_int("num_threads", num_threads)
-        self.action_features = check_action_features(action_features)
-        self.sampling = check_choice("sampling", sampling, SAMPLINGS)
-        self.family = GibbsFamily(self.epsilon, self.sampling)
-        self.potential: TreePotential | VectorTreePotential | None = None
 
     # ----- learning ----------------------------------------------------------------
 

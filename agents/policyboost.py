@@ -2,7 +2,7 @@
 actions.
 
 Over discrete actions the policy is a Gibbs (softmax) distribution over a potential
-Ψ(s, ·) that is an additive model of LightGBM regression trees (:mod:`agents.potential`),
+Ψ(s, ·) that is an additive model of LightGBM regression trees (:mod:`agents.trees.potential`),
 with ε-greedy exploration:
 
     π(a|s) = exp Ψ(s, a) / Σ_b exp Ψ(s, b),      β(a|s) = (1 - ε)·π(a|s) + ε/|A|
@@ -125,11 +125,10 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from agents.policies import SAMPLINGS, GibbsFamily, softmax
+from agents.policies import softmax
 from agents.pools import BestPool, ReservoirPool
-from agents.potential import TreePotential, VectorTreePotential
 from agents.spaces import check_demonstrations, check_trajectories
-from agents.tree_policy import TreePolicyLearner, check_action_features
+from agents.tree_policy import TreePolicyLearner
 from pb_core.checks import check_choice, check_number, check_positive_int
 from pb_core.trajectory import Trajectory
 
@@ -247,7 +246,7 @@ class PolicyBoost(TreePolicyLearner):
       :mod:`agents.tree_policy` for continuous actions);
     - ``width`` σ > 0, the Gaussian width of continuous actions (the paper's δ = 0.05,
       section 4.3; unused for discrete actions);
-    - ``tree_depth``, LightGBM's ``max_depth`` (see :mod:`agents.potential`);
+    - ``tree_depth``, LightGBM's ``max_depth`` (see :mod:`agents.trees.potential`);
     - ``pool_best`` b and ``pool_uniform`` u, the pool sizes (>= 0);
     - ``n_trajectories`` m (>= 1), trajectories sampled per iteration;
     - ``objective``: ``"centralised"`` (Eq. 6, the paper) or ``"ranking"`` (the authors'
@@ -257,13 +256,13 @@ class PolicyBoost(TreePolicyLearner):
     - ``label_scaling``: ``"max_abs"`` (the authors' code: by the iteration's largest
       label), ``"running_max"`` (by the run's largest label so far) or ``"none"``;
     - ``min_leaf_fraction``: the smallest leaf of a tree, as a fraction of the training
-      examples (see :mod:`agents.potential`; the paper does not state one), or ``"auto"``
+      examples (see :mod:`agents.trees.potential`; the paper does not state one), or ``"auto"``
       (the default): the policy family's, :data:`AUTO_MIN_LEAF_FRACTIONS`, 0.002 for the
       Gibbs policy over discrete actions and 0.25 for the Gaussian over a ``Box``, whose
       labels are noisy example by example (``agents/configs/policyboost.toml``), so that
       one configuration serves every env;
     - ``prune_fraction`` in [0, 0.9]: the share of each tree's examples held out for
-      reduced-error pruning (:mod:`agents.pruning`; 0: no pruning; the authors' WEKA
+      reduced-error pruning (:mod:`agents.trees.pruning`; 0: no pruning; the authors' WEKA
       REPTrees held out a third);
     - ``action_features``: None, ``"env"`` or one list of state columns per action, the
       block of features about that action (:mod:`agents.tree_policy`; None: the rows are
@@ -302,30 +301,17 @@ class PolicyBoost(TreePolicyLearner):
         demonstrations: list[Trajectory] | None = None,
     ):
         self.step_size = check_number("step_size", step_size, 0.0, open_low=True)
-        self.epsilon = check_number("epsilon", epsilon, 0.0, 1.0)
-        self.width = check_number("width", width, 0.0, open_low=True)
-        self.tree_depth = check_positive_int("tree_depth", tree_depth)
+        self._set_tree_hyperparameters(
+            epsilon, sampling, width, tree_depth, min_leaf_fraction, prune_fraction,
+            action_features, num_threads,
+        )
         self.pool_best = check_positive_int("pool_best", pool_best, minimum=0)
         self.pool_uniform = check_positive_int("pool_uniform", pool_uniform, minimum=0)
         self.n_trajectories = check_positive_int("n_trajectories", n_trajectories)
         self.objective = check_choice("objective", objective, OBJECTIVES)
         self.baseline = check_choice("baseline", baseline, BASELINES)
         self.label_scaling = check_choice("label_scaling", label_scaling, LABEL_SCALINGS)
-        if isinstance(min_leaf_fraction, str):
-            self.min_leaf_fraction = check_choice(
-                "min_leaf_fraction", min_leaf_fraction, ("auto",), " or a number > 0 and <= 1"
-            )
-        else:
-            self.min_leaf_fraction = check_number(
-                "min_leaf_fraction", min_leaf_fraction, 0.0, 1.0, open_low=True
-            )
-        self.prune_fraction = check_number("prune_fraction", prune_fraction, 0.0, 0.9)
-        self.num_threads = check_positive_int("num_threads", num_threads)
-        self.action_features = check_action_features(action_features)
         self.demonstrations = check_trajectories(demonstrations)
-        self.sampling = check_choice("sampling", sampling, SAMPLINGS)
-        self.family = GibbsFamily(self.epsilon, self.sampling)
-        self.potential: TreePotential | VectorTreePotential | None = None
         self._best: BestPool | None = None
         self._uniform: ReservoirPool | None = None
 
