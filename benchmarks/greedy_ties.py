@@ -10,7 +10,7 @@ in the same run:
   several actions share the maximal preference, the first one listed (every tie
   uniform 0);
 - **fair ties**, the protocol's rule: one of them uniformly at random, from each
-  episode's own tie generator (:class:`pb_bench.evaluation.EpisodeTies`).
+  episode's own tie generator (:class:`pb_bench.running.evaluation.EpisodeTies`).
 
 The table gives both scores, their difference, the share of the greedy decisions that
 were ties, and the stochastic score the result file recorded (the policy as sampled).
@@ -37,9 +37,9 @@ import numpy as np
 
 import agents
 import pb_envs  # noqa: F401  (registers the env ids)
-from pb_bench.envs import training_env
-from pb_bench.evaluation import EpisodeTies, evaluate, learner_policy
-from pb_bench.report_data import load_results, read_result
+from pb_bench.reporting.tables import load_results, read_result
+from pb_bench.running.envs import training_env
+from pb_bench.running.evaluation import EpisodeTies, evaluate, learner_policy
 
 
 def first_maximiser(learner: agents.Learner):

@@ -4,7 +4,7 @@ hours on this machine (2 cores).
 Reads the committed result files (``leaderboard/results``) of the paper profile's current
 cells: each records its ``wall_time``, the seconds of one worker process. A cell not run
 yet costs nothing when it is the same run as a cell done or counted before it (``shared``,
-:mod:`pb_bench.reuse`; a done cell copied from such a run costs nothing either); the
+:mod:`pb_bench.running.reuse`; a done cell copied from such a run costs nothing either); the
 others are estimated from the cells done that share its learner, named configuration, env,
 protocol and grid value; failing that, its learner, configuration, env and protocol (a
 grid cell from the same learner's Figure 4 row: the estimate says so); cells with no such
@@ -21,10 +21,10 @@ from collections import defaultdict
 from collections.abc import Mapping
 from typing import Any
 
-from pb_bench.experiments import expand
-from pb_bench.report_data import DEFAULT_RESULTS, FIGURES
+from pb_bench.reporting.tables import DEFAULT_RESULTS, FIGURES
 from pb_bench.results import collect, config_hash
-from pb_bench.reuse import run_identity
+from pb_bench.running.experiments import expand
+from pb_bench.running.reuse import run_identity
 
 GOAL_HOURS = 3.0
 
@@ -46,7 +46,7 @@ def main() -> None:
     needs_expected = {config_hash(c.config) for c in cells if c.expected_reward}
     collection = collect(args.results, cells)
     exact, by_row = defaultdict(list), defaultdict(list)
-    # the runs done or already counted (pb_bench.reuse), by identity and by whether they
+    # the runs done or already counted (pb_bench.running.reuse), by identity and by whether they
     # hold Figure 5's expected reward (a cell that keeps it needs a source that has it)
     runs = set()
     for document in collection.results:

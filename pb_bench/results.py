@@ -7,7 +7,7 @@ canonical JSON (keys sorted, separators ``(",", ":")``). A figure that keeps its
 policies (``save_policies``) stores a learner cell's final learner beside it,
 ``<figure>/<hash>.policy.json`` (``agents.load`` reads it), and the result names it in
 ``policy_file``, relative to ``results_dir``. The format (version 1), its reader and
-its checks are :mod:`pb_bench.report_data`'s (:func:`read_result`).
+its checks are :mod:`pb_bench.reporting.tables`'s (:func:`read_result`).
 
 Writing. Files are written to a temporary name beside their target and renamed
 (:mod:`pb_core.files`), so a killed run leaves whole files and possibly a temporary
@@ -29,8 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from pb_bench.experiments import Cell
-from pb_bench.report_data import (
+from pb_bench.reporting.tables import (
     DEFAULT_OUT,
     DEFAULT_RESULTS,
     FORMAT_VERSION,
@@ -39,6 +38,7 @@ from pb_bench.report_data import (
     config_hash,
     read_result,
 )
+from pb_bench.running.experiments import Cell
 from pb_core.files import write_atomically, write_json_atomically
 
 DEFAULT_RESULTS_DIR = DEFAULT_RESULTS
@@ -151,7 +151,7 @@ class Collection:
 
 
 def collect(results_dir: str | os.PathLike, cells: Sequence[Cell]) -> Collection:
-    """The results of ``cells`` (:func:`pb_bench.experiments.expand`) under ``results_dir``,
+    """The results of ``cells`` (:func:`pb_bench.running.experiments.expand`) under ``results_dir``,
     each checked (:func:`existing_result`)."""
     results, missing, expected = [], [], set()
     for cell in cells:

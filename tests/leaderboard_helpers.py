@@ -3,17 +3,15 @@
 from __future__ import annotations
 
 import shutil
-from importlib import resources
 from pathlib import Path
 
-from pb_bench import experiments
+from pb_bench.running.experiments import SHIPPED
 
 
 def copy_experiments(tmp_path: Path) -> Path:
     """A copy of ``pb_bench/experiments/*.toml`` in ``tmp_path / "experiments"``."""
     folder = tmp_path / "experiments"
-    shutil.copytree(Path(str(resources.files(experiments))), folder,
-                    ignore=shutil.ignore_patterns("*.py", "__pycache__"))
+    shutil.copytree(Path(str(SHIPPED)), folder)
     return folder
 
 

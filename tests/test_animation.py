@@ -1,4 +1,4 @@
-"""figures/pacman.gif (pb_bench.animation): the junction game drawn tick by tick."""
+"""figures/pacman.gif (pb_bench.reporting.animation): the junction game drawn tick by tick."""
 
 import io
 import shutil
@@ -9,9 +9,9 @@ import pytest
 from PIL import Image
 
 import agents
-from pb_bench import animation
-from pb_bench.report import write_report
-from pb_bench.report_data import load_results
+from pb_bench.reporting import animation
+from pb_bench.reporting.report import write_report
+from pb_bench.reporting.tables import load_results
 from pb_envs.pacman.env import PacManEnv
 
 import report_fixture as fx

@@ -16,7 +16,7 @@ from gymnasium.vector import AutoresetMode
 import agents
 import pb_envs  # noqa: F401  (registers the env ids)
 from agents.episodes import make_vector_env, run_episodes
-from pb_bench.cli import main as pb_bench
+from pb_bench.commands.cli import main as pb_bench
 from pb_core.scoring import RETURN
 from pb_core.trajectory import Trajectory
 

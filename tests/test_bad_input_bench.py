@@ -8,10 +8,10 @@ import re
 import pytest
 from path_helpers import unwritable_directory
 
-import pb_bench.leaderboard
-import pb_bench.report
-import pb_bench.train
-from pb_bench.cli import main
+import pb_bench.commands.train
+import pb_bench.reporting.report
+import pb_bench.running.leaderboard
+from pb_bench.commands.cli import main
 
 CORRIDOR = "CorridorWorld-PB-v0"
 
@@ -38,7 +38,7 @@ def test_train_checks_out_before_training_and_overwrites_only_when_asked(
     unwritable = unwritable_directory(tmp_path)
     train = ["train", CORRIDOR, "--learner", "nppg", "--iterations", "1", "--trajectories", "2"]
     with monkeypatch.context() as patch:
-        patch.setattr(pb_bench.train, "training_env", _no_work)
+        patch.setattr(pb_bench.commands.train, "training_env", _no_work)
         for out, expected in (
             (a_file / "model.json", f"invalid --out '{a_file}/model.json': '{a_file}' is a file, "
              "expected a directory"),
@@ -57,7 +57,7 @@ def test_train_checks_out_before_training_and_overwrites_only_when_asked(
 
 
 def test_leaderboard_checks_results_before_any_cell(tmp_path, monkeypatch, capsys):
-    monkeypatch.setattr(pb_bench.leaderboard, "expand", _no_work)
+    monkeypatch.setattr(pb_bench.running.leaderboard, "expand", _no_work)
     a_file = tmp_path / "a-file"
     a_file.write_text("")
     unwritable = unwritable_directory(tmp_path)
@@ -72,8 +72,8 @@ def test_leaderboard_checks_results_before_any_cell(tmp_path, monkeypatch, capsy
 
 
 def test_report_checks_out_before_reading_results(tmp_path, monkeypatch, capsys):
-    monkeypatch.setattr(pb_bench.report, "load_results", _no_work)
-    monkeypatch.setattr(pb_bench.report, "collect", _no_work)
+    monkeypatch.setattr(pb_bench.reporting.report, "load_results", _no_work)
+    monkeypatch.setattr(pb_bench.reporting.report, "collect", _no_work)
     a_file = tmp_path / "a-file"
     a_file.write_text("")
     unwritable = unwritable_directory(tmp_path)

@@ -7,7 +7,7 @@ import re
 import pytest
 
 import pb_envs
-from pb_bench.cli import main
+from pb_bench.commands.cli import main
 
 
 def test_envs_lists_every_id_with_its_horizon(capsys):

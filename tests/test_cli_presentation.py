@@ -12,10 +12,10 @@ import pytest
 import agents
 import pb_envs
 from agents import configs
-from pb_bench import cli
-from pb_bench.controllers import controllers_for
-from pb_bench.help_text import plain_text
-from pb_bench.report import write_report
+from pb_bench.commands import cli
+from pb_bench.commands.help_text import plain_text
+from pb_bench.reporting.report import write_report
+from pb_bench.running.controllers import controllers_for
 
 import report_fixture as fx
 
@@ -37,7 +37,7 @@ def _help(capsys, *args: str) -> str:
 
 
 def test_plain_text_keeps_the_words_and_drops_the_markup():
-    rest = """``pb-bench x``: one **bold ``module:name``** and :mod:`pb_bench.envs`, with
+    rest = """``pb-bench x``: one **bold ``module:name``** and :mod:`pb_bench.running.envs`, with
     :data:`~demos.controls.PACMAN_FPS` and a `plain` role. For example::
 
         python -m demos.record ENV_ID --out FILE
@@ -48,8 +48,8 @@ def test_plain_text_keeps_the_words_and_drops_the_markup():
     """
     assert plain_text(rest, width=40) == (
         "pb-bench x: one bold module:name and\n"
-        "pb_bench.envs, with PACMAN_FPS and a\n"
-        "plain role. For example:\n"
+        "pb_bench.running.envs, with PACMAN_FPS\n"
+        "and a plain role. For example:\n"
         "\n"
         "    python -m demos.record ENV_ID --out FILE\n"
         "\n"

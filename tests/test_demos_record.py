@@ -16,7 +16,7 @@ import pb_envs
 from demos.controls import CONTROLS
 from demos.format import read
 from demos.record import MAX_FPS, Recorder
-from pb_bench.cli import main as pb_bench
+from pb_bench.commands.cli import main as pb_bench
 from pb_envs.rendering import import_pygame
 
 pygame = import_pygame()

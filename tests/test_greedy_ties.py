@@ -7,7 +7,7 @@ import numpy as np
 import pb_envs
 from agents.base import Learner
 from agents.policies import GibbsFamily
-from pb_bench.evaluation import (
+from pb_bench.running.evaluation import (
     TIE_BLOCK,
     EpisodeTies,
     controller_policy,

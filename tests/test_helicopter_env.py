@@ -17,7 +17,7 @@ from gymnasium.vector import AutoresetMode
 
 import pb_envs
 from agents.reference import CONTROLLER_ENVS, HelicopterHoverPolicy, RandomPolicy
-from pb_bench.cli import main
+from pb_bench.commands.cli import main
 from pb_core.scoring import HOVERING_STEPS, scoring_of
 from pb_envs import helicopter
 from pb_envs.helicopter import (

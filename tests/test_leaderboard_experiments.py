@@ -1,4 +1,4 @@
-"""The experiments as data (pb_bench.experiments): the shipped figures expand into the
+"""The experiments as data (pb_bench.running.experiments): the shipped figures expand into the
 cells the issue names, and every bad file is one clear line naming the file and the key."""
 
 from __future__ import annotations
@@ -10,8 +10,8 @@ from leaderboard_helpers import copy_experiments, edit
 
 import agents
 import pb_envs
-from pb_bench.experiments import CELL_KEYS, FIGURES, ExperimentError, expand, figure_cells
 from pb_bench.results import config_hash
+from pb_bench.running.experiments import CELL_KEYS, FIGURES, ExperimentError, expand, figure_cells
 
 CLASSIC = ("CorridorWorld-PB-v0", "MountainCar-PB-v0", "Acrobot-PB-v0")
 

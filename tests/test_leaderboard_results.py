@@ -1,5 +1,5 @@
 """Result files (pb_bench.results), Figure 5's normalised expected reward
-(pb_bench.expected_reward) and the runner's lock, on cells that take milliseconds."""
+(pb_bench.running.expected_reward) and the runner's lock, on cells that take milliseconds."""
 
 from __future__ import annotations
 
@@ -10,10 +10,6 @@ import os
 import numpy as np
 import pytest
 
-from pb_bench.cells import run_cell
-from pb_bench.expected_reward import normalised_expected_reward
-from pb_bench.experiments import Cell, expand
-from pb_bench.leaderboard import results_lock, run_leaderboard
 from pb_bench.results import (
     ResultFileError,
     collect,
@@ -24,6 +20,10 @@ from pb_bench.results import (
     result_path,
     write_result,
 )
+from pb_bench.running.cells import run_cell
+from pb_bench.running.expected_reward import normalised_expected_reward
+from pb_bench.running.experiments import Cell, expand
+from pb_bench.running.leaderboard import results_lock, run_leaderboard
 from pb_core.trajectory import Trajectory
 
 

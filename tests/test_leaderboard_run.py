@@ -18,14 +18,14 @@ import pytest
 from leaderboard_helpers import copy_experiments, edit
 
 import agents
-from pb_bench.cells import run_cell
-from pb_bench.cli import main
-from pb_bench.evaluation import evaluate, learner_policy
-from pb_bench.executors import run_tasks
-from pb_bench.experiments import expand
-from pb_bench.leaderboard import cell_name, run_leaderboard
+from pb_bench.commands.cli import main
 from pb_bench.results import collect, config_hash, read_result, result_path
-from pb_bench.reuse import run_identity
+from pb_bench.running.cells import run_cell
+from pb_bench.running.evaluation import evaluate, learner_policy
+from pb_bench.running.executors import run_tasks
+from pb_bench.running.experiments import expand
+from pb_bench.running.leaderboard import cell_name, run_leaderboard
+from pb_bench.running.reuse import run_identity
 
 CORRIDOR = "CorridorWorld-PB-v0"
 TIMING = {"wall_time", "time_sampling", "time_labels", "time_fit"}
@@ -107,7 +107,7 @@ def test_a_run_shared_by_figures_is_run_once_and_is_what_running_it_gives(smoke)
             source["history"], source["evaluations"])
         assert document["hash"] == config_hash(cell.config) != source["hash"]
     # the report counts them per figure
-    from pb_bench.report import write_report
+    from pb_bench.reporting.report import write_report
 
     markdown = write_report(results, results.parent / "report").markdown.read_text()
     for figure in ("fig1", "fig4"):
@@ -149,8 +149,8 @@ def test_a_rerun_skips_every_cell_and_changes_nothing(smoke):
 def test_a_killed_run_resumes_into_a_clean_runs_files(smoke, tmp_path):
     results = tmp_path / "results"
     process = subprocess.Popen(
-        [sys.executable, "-m", "pb_bench.cli", "leaderboard", "--profile", "smoke", "--only",
-         "fig5", "--workers", "1", "--results", str(results)],
+        [sys.executable, "-m", "pb_bench.commands.cli", "leaderboard", "--profile", "smoke",
+         "--only", "fig5", "--workers", "1", "--results", str(results)],
         start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
     )
     try:

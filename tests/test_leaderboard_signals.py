@@ -67,9 +67,9 @@ def _start(tmp_path: Path) -> tuple[subprocess.Popen, dict[int, str]]:
     folder = copy_experiments(tmp_path)
     edit(folder / "fig5.toml", "seeds = 1\niterations = 2", "seeds = 1\niterations = 200")
     process = subprocess.Popen(
-        [sys.executable, "-m", "pb_bench.cli", "leaderboard", "--profile", "smoke", "--only",
-         "fig5", "--workers", "2", "--results", str(tmp_path / "results"), "--experiments",
-         str(folder)],
+        [sys.executable, "-m", "pb_bench.commands.cli", "leaderboard", "--profile", "smoke",
+         "--only", "fig5", "--workers", "2", "--results", str(tmp_path / "results"),
+         "--experiments", str(folder)],
         start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )
     deadline = time.monotonic() + 120

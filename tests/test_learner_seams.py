@@ -10,7 +10,7 @@ import pytest
 import agents
 import pb_envs
 from agents.episodes import make_vector_env, run_episodes
-from pb_bench.rollout import rollout, rollout_seeds
+from pb_bench.commands.rollout import rollout, rollout_seeds
 from pb_core.scoring import GAME_SCORE
 
 

@@ -1,10 +1,10 @@
-"""The optimum's action maps of policies.png (pb_bench.optimal_policy)."""
+"""The optimum's action maps of policies.png (pb_bench.reporting.optimal_policy)."""
 
 import numpy as np
 import pytest
 
 import pb_envs  # noqa: F401  (registers the envs)
-from pb_bench import optimal_policy
+from pb_bench.reporting import optimal_policy
 from pb_envs.mountain_car import GOAL_POSITION, mountain_car_transition
 from pb_envs.reference import optimal_steps
 

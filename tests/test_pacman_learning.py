@@ -10,7 +10,7 @@ from gymnasium.vector import AutoresetMode
 import agents
 import demos
 import pb_envs
-from pb_bench.evaluation import controller_policy, evaluate, learner_policy
+from pb_bench.running.evaluation import controller_policy, evaluate, learner_policy
 
 
 def _junction_env(m):

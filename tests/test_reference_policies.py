@@ -12,8 +12,8 @@ from agents.reference import (
     CorridorNearerExitPolicy,
     MountainCarVelocityPolicy,
 )
-from pb_bench.cli import main
-from pb_bench.controllers import make_controller
+from pb_bench.commands.cli import main
+from pb_bench.running.controllers import make_controller
 from pb_envs.reference import optimal_steps
 
 

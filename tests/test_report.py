@@ -13,14 +13,14 @@ import numpy as np
 import pytest
 
 import agents
-from pb_bench import report as pb_report
-from pb_bench import stats
-from pb_bench.aggregate import row_table
-from pb_bench.claims import evaluate_claims
-from pb_bench.cli import main
-from pb_bench.figures import greedy_map
-from pb_bench.report import leaderboard_markdown, write_report
-from pb_bench.report_data import ResultFileError, config_hash, load_results
+from pb_bench.commands.cli import main
+from pb_bench.reporting import report as pb_report
+from pb_bench.reporting import stats
+from pb_bench.reporting.aggregate import row_table
+from pb_bench.reporting.claims import evaluate_claims
+from pb_bench.reporting.figures import greedy_map
+from pb_bench.reporting.report import leaderboard_markdown, write_report
+from pb_bench.reporting.tables import ResultFileError, config_hash, load_results
 
 import report_fixture as fx
 
@@ -444,7 +444,7 @@ def test_cli_errors(tmp_path, capsys):
 
 @pytest.mark.integration
 def test_the_readme_block_gets_figure_4_and_its_table(reported, tmp_path):
-    from pb_bench.report import README_END, README_START
+    from pb_bench.reporting.report import README_END, README_START
 
     readme = tmp_path / "README.md"
     readme.write_text(f"# Project\n\n{README_START}\nstale\n{README_END}\n\n## After\n")

@@ -1,4 +1,4 @@
-"""pb_bench.stats against hand-computed values, an exact bootstrap enumeration and its
+"""pb_bench.reporting.stats against hand-computed values, an exact bootstrap enumeration and its
 invariants."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ import itertools
 import numpy as np
 import pytest
 
-from pb_bench import stats
+from pb_bench.reporting import stats
 
 
 @pytest.mark.parametrize(

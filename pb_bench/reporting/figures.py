@@ -5,7 +5,7 @@ expected reward first where it was recorded, then the training curve (the mean h
 metric of the m trajectories sampled at each iteration, what the paper plots), then the
 greedy evaluation curve (the held-out starts, whose last point is the headline score).
 Each learner row is its mean over seeds with the 95% bootstrap band of
-:func:`pb_bench.aggregate.curve_band`; the reference rows (controllers, the optimum) are
+:func:`pb_bench.reporting.aggregate.curve_band`; the reference rows (controllers, the optimum) are
 horizontal lines at their mean score. Steps to goal (20 to 2000) and hovering steps (1 to
 6000) are drawn on a log axis. A learner keeps its colour in every figure (by learner,
 configuration and demonstrations); Figures 1-3 colour the grid values in their order; a
@@ -36,9 +36,9 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
-from pb_bench import optimal_policy, stats
-from pb_bench.aggregate import curve_band, env_sort_key, per_seed_curves, variant_sort_key
-from pb_bench.report_data import Results
+from pb_bench.reporting import optimal_policy, stats
+from pb_bench.reporting.aggregate import curve_band, env_sort_key, per_seed_curves, variant_sort_key
+from pb_bench.reporting.tables import Results
 from pb_core.files import write_atomically
 from pb_envs.reference import optimal_steps
 
@@ -115,7 +115,8 @@ ACTION_COLOURS = {"CorridorWorld-PB-v0": (LEFT, RIGHT), "MountainCar-PB-v0": (LE
 """Each env's actions in order: Corridor World steps left, right; Mountain Car pushes
 left, not at all, right."""
 SEVERAL_OPTIMAL = "#ffffff"
-"""The optimum's map where several actions are optimal (:data:`pb_bench.optimal_policy.SEVERAL`)."""
+"""The optimum's map where several actions are optimal
+(:data:`pb_bench.reporting.optimal_policy.SEVERAL`)."""
 ACTION_LEGEND = (("left (step or push)", LEFT), ("no push (Mountain Car)", NONE),
                  ("right (step or push)", RIGHT), ("several optimal (optimum)", SEVERAL_OPTIMAL))
 POLICY_GRIDS = {
@@ -390,9 +391,9 @@ def optimum_map(env_id: str) -> tuple[np.ndarray, Sequence[tuple[float, float]],
 
 def policies_figure(choices: list[tuple[pd.Series, pd.Series]], results: Results,
                     path: str | os.PathLike) -> None:
-    """Each chosen row's greedy action map, under the optimum's (:mod:`pb_bench.optimal_policy`):
-    one line per learner row, Corridor World's positions and Mountain Car's position ×
-    velocity plane."""
+    """Each chosen row's greedy action map, under the optimum's
+    (:mod:`pb_bench.reporting.optimal_policy`): one line per learner row, Corridor World's
+    positions and Mountain Car's position × velocity plane."""
     import agents
 
     envs = [env for env in POLICY_GRIDS if any(row["env_id"] == env for row, _ in choices)]

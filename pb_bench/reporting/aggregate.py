@@ -1,5 +1,5 @@
 """The leaderboard's numbers: each row's final scores and curves aggregated over its
-seeds with :mod:`pb_bench.stats`.
+seeds with :mod:`pb_bench.reporting.stats`.
 
 Every interval is the 95% percentile bootstrap of the mean over the row's seeds (one
 stratum; ``resamples`` draws from ``numpy.random.default_rng(seed)``, the same seed for
@@ -15,8 +15,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from pb_bench import stats
-from pb_bench.report_data import Results
+from pb_bench.reporting import stats
+from pb_bench.reporting.tables import Results
 
 ENV_ORDER = (
     "CorridorWorld-PB-v0", "MountainCar-PB-v0", "Acrobot-PB-v0", "HelicopterHover-PB-v0",

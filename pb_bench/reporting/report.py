@@ -1,8 +1,10 @@
 """``pb-bench report``: the result files into ``LEADERBOARD.md`` and ``figures/*.png``.
 
-:func:`write_report` reads every result file under ``results`` (:mod:`pb_bench.report_data`),
-aggregates each row over its seeds (:mod:`pb_bench.aggregate`), judges the paper's claims
-(:mod:`pb_bench.claims`) and draws the figures (:mod:`pb_bench.figures`) into ``out``:
+:func:`write_report` reads every result file under ``results``
+(:mod:`pb_bench.reporting.tables`), aggregates each row over its seeds
+(:mod:`pb_bench.reporting.aggregate`), judges the paper's claims
+(:mod:`pb_bench.reporting.claims`) and draws the figures (:mod:`pb_bench.reporting.figures`)
+into ``out``:
 
 - ``LEADERBOARD.md``: the claims' verdicts with their rules and evidence, then per figure
   and env a table: the learner rows (label, protocol, grid value, the final greedy
@@ -12,7 +14,7 @@ aggregates each row over its seeds (:mod:`pb_bench.aggregate`), judges the paper
   bootstrap over env × seed);
 - ``figures/fig1.png`` … ``fig7.png`` for each figure that has results, and
   ``figures/policies.png`` when Figure 4's learner cells saved their policies, and
-  ``figures/pacman.gif`` (:mod:`pb_bench.animation`) when Figure 7's did.
+  ``figures/pacman.gif`` (:mod:`pb_bench.reporting.animation`) when Figure 7's did.
 
 The report owns those files, ``LEADERBOARD.md`` and the whole ``figures/`` folder, and
 nothing else in ``out`` (for the paper profile, ``leaderboard/``, which also holds
@@ -39,10 +41,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from pb_bench import stats
-from pb_bench.aggregate import env_sort_key, format_interval, format_number, row_table
-from pb_bench.animation import pacman_gif
-from pb_bench.claims import (
+from pb_bench.reporting import stats
+from pb_bench.reporting.aggregate import env_sort_key, format_interval, format_number, row_table
+from pb_bench.reporting.animation import pacman_gif
+from pb_bench.reporting.claims import (
     ALIKE,
     MUCH_WORSE,
     NEAR_OPTIMUM,
@@ -51,8 +53,7 @@ from pb_bench.claims import (
     Verdict,
     evaluate_claims,
 )
-from pb_bench.experiments import expand
-from pb_bench.figures import (
+from pb_bench.reporting.figures import (
     ENV_NAMES,
     METRIC_NAMES,
     TITLES,
@@ -61,8 +62,9 @@ from pb_bench.figures import (
     policies_figure,
     policy_choices,
 )
-from pb_bench.report_data import FIGURES, FORMAT_VERSION, Results, load_results
+from pb_bench.reporting.tables import FIGURES, FORMAT_VERSION, Results, load_results
 from pb_bench.results import collect, result_path
+from pb_bench.running.experiments import expand
 from pb_core.files import check_output_directory, check_output_path, write_atomically
 
 LEADERBOARD_NAME = "LEADERBOARD.md"
@@ -96,7 +98,7 @@ def write_report(
 ) -> Report:
     """Write ``LEADERBOARD.md`` and the figures for the result files in ``results_dir``:
     every one, or with ``profile`` only those of the profile's current cells
-    (:func:`pb_bench.experiments.expand`), so that a result of a changed configuration or
+    (:func:`pb_bench.running.experiments.expand`), so that a result of a changed configuration or
     of another profile is never mixed in; the report then says how many cells are done.
     With ``readme``, its leaderboard block is rewritten too (:func:`update_readme`).
     ``progress`` is called with one line as each stage starts (``pb-bench report`` prints
@@ -438,7 +440,7 @@ def leaderboard_markdown(
             "on Corridor World (position) and Mountain Car (position × velocity), from the "
             "seed with the median final score among those whose policy was kept, under the "
             "optimum's: the nearer exit on Corridor World, and on Mountain Car a value "
-            "iteration of the steps to the goal on a grid (`pb_bench/optimal_policy.py`; "
+            "iteration of the steps to the goal on a grid (`pb_bench/reporting/optimal_policy.py`; "
             "white where several actions reach the goal in the same number of steps).\n\n"
             f"![The greedy action maps]({FIGURES_DIR}/{POLICIES_NAME})\n"
         )
@@ -490,6 +492,7 @@ def _cells_section(rows: pd.DataFrame, results: Results) -> str:
                       "/".join(map(str, seeds)) if seeds else "–"])
     total = int(np.sum(rows["n"]))
     return ("## Cells\n\nA cell *copied* is the same run as a cell of another figure, run "
-            "once (`pb_bench/reuse.py`: its numbers, with `reused_from` naming the source).\n\n"
+            "once (`pb_bench/running/reuse.py`: its numbers, with `reused_from` naming the "
+            "source).\n\n"
             + _table(["figure", "rows", "cells", "copied", "seeds per learner row"], lines)
             + f"\n\n{total} cells in all.\n")

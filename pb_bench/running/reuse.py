@@ -25,8 +25,8 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from pb_bench.experiments import Cell
 from pb_bench.results import config_hash, result_path
+from pb_bench.running.experiments import Cell
 
 NAMING_KEYS = ("figure", "label", "variant")
 """Config keys that name a run in its figure without changing what is computed."""

@@ -2,7 +2,7 @@
 
 The learner is ``agents.make(name, config=..., env_id=...)`` (its named configuration
 on that env, the constructor's defaults without one; ``--trajectories`` sets m), trained
-on the leaderboard's env (:mod:`pb_bench.envs`: the env's leaderboard keywords, the
+on the leaderboard's env (:mod:`pb_bench.running.envs`: the env's leaderboard keywords, the
 "paper" or "authors" protocol's starts) for ``iterations`` iterations with ``seed``. The
 bar shows the iteration, the mean headline metric of the iteration's m sampled
 trajectories and the ETA. The learner is saved with ``learner.save(out)``, the file that
@@ -26,9 +26,9 @@ import agents
 import pb_envs
 from agents import configs
 from agents.base import IterationRecord
-from pb_bench.envs import PROTOCOLS, training_env
-from pb_bench.experiments import env_kwargs
-from pb_bench.memory import check_episodes_fit
+from pb_bench.commands.memory import check_episodes_fit
+from pb_bench.running.envs import PROTOCOLS, training_env
+from pb_bench.running.experiments import env_kwargs
 from pb_core.checks import check_choice, check_positive_int, check_seed
 from pb_core.files import check_output_path
 

@@ -35,9 +35,9 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from pb_bench import stats
-from pb_bench.aggregate import format_interval, format_number, per_seed_curves
-from pb_bench.report_data import PROTOCOLS, Results
+from pb_bench.reporting import stats
+from pb_bench.reporting.aggregate import format_interval, format_number, per_seed_curves
+from pb_bench.reporting.tables import PROTOCOLS, Results
 
 NEAR_OPTIMUM = 1.2
 ALIKE = 1.25
@@ -385,7 +385,7 @@ def evaluate_claims(rows: pd.DataFrame, results: Results,
     """Every claim's verdict under each protocol in which the claim's figures have a
     PolicyBoost row with the fixed defaults ("paper" alone, not measured, when none has);
     ``rows`` is
-    :func:`pb_bench.aggregate.row_table` of ``results``."""
+    :func:`pb_bench.reporting.aggregate.row_table` of ``results``."""
     verdicts = []
     for claim, rule in RULE_FUNCTIONS.items():
         learners = rows[rows["figure"].isin(CLAIM_FIGURES[claim]) & (rows["kind"] == "learner")

@@ -2,7 +2,7 @@
 leaderboard, the learners' cells, the reference controllers and ``pb-bench evaluate``.
 
 An evaluation runs ``episodes`` episodes of a policy on a fresh vector env of
-``episodes`` rows (:func:`pb_bench.envs.evaluation_env`: the paper protocol's starts,
+``episodes`` rows (:func:`pb_bench.running.envs.evaluation_env`: the paper protocol's starts,
 ``fixed_start`` off, even for a policy trained under the authors' protocol), one episode
 per row, reset with the evaluation seed (``leaderboard.toml``: 1,000,000, a seed no
 training run resets with), so every policy meets the same starts (and, in Ms. Pac-Man,
@@ -46,8 +46,8 @@ import numpy as np
 
 from agents.base import Learner
 from agents.episodes import Decide, run_episodes
-from pb_bench.controllers import make_controller
-from pb_bench.envs import evaluation_env
+from pb_bench.running.controllers import make_controller
+from pb_bench.running.envs import evaluation_env
 from pb_core.checks import check_positive_int, check_seed
 from pb_core.seeds import seed_int, split_seed
 from pb_core.trajectory import Trajectory

@@ -6,9 +6,9 @@ dict of JSON values, :data:`CELL_KEYS`) holds everything that determines its num
 so its hash names its result file (:mod:`pb_bench.results`): a changed config is a new
 cell, computed afresh.
 
-The files live in this package (``pb_bench/experiments/*.toml``), or in any directory
-given as ``experiments_dir`` (``pb-bench leaderboard --experiments DIR``) that holds the
-same files.
+The files ship as package data (``pb_bench/experiments/*.toml``, :data:`SHIPPED`), or
+live in any directory given as ``experiments_dir`` (``pb-bench leaderboard --experiments
+DIR``) that holds the same files.
 
 ``leaderboard.toml``, what every figure shares::
 
@@ -53,7 +53,7 @@ same files.
 
     [[controllers]]                 # a reference controller row (repeatable)
     label = "Random"
-    controller = "random"           # a name of pb_bench.controllers
+    controller = "random"           # a name of pb_bench.running.controllers
     envs = ["MountainCar-PB-v0"]
 
     [optimum]                       # the computed optimum's row (classic domains)
@@ -96,10 +96,13 @@ import gymnasium as gym
 import agents
 import pb_envs
 from agents.configs import available, named_params
-from pb_bench.controllers import controllers_for
-from pb_bench.demonstrations import DEMONSTRATION_ENVS
+from pb_bench.running.controllers import controllers_for
+from pb_bench.running.demonstrations import DEMONSTRATION_ENVS
 from pb_core.checks import is_int
 from pb_envs.reference import optimal_steps
+
+SHIPPED = resources.files("pb_bench").joinpath("experiments")
+"""The shipped experiment files' folder, ``pb_bench/experiments`` (package data, no code)."""
 
 FIGURES: tuple[str, ...] = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "fig7")
 """The figures of the paper, each a file ``<name>.toml``."""
@@ -134,7 +137,7 @@ class Cell:
 
 def _directory(experiments_dir: str | os.PathLike | None) -> Any:
     if experiments_dir is None:
-        return resources.files(__package__)
+        return SHIPPED
     path = Path(experiments_dir)
     if not path.is_dir():
         raise ExperimentError(

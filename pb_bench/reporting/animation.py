@@ -34,8 +34,8 @@ import numpy as np
 import pandas as pd
 from PIL import Image
 
-from pb_bench.evaluation import tie_generator
-from pb_bench.report_data import Results, read_result
+from pb_bench.reporting.tables import Results, read_result
+from pb_bench.running.evaluation import tie_generator
 from pb_core.checks import check_choice
 from pb_core.files import write_atomically
 from pb_envs.pacman.env import PacManEnv
@@ -153,7 +153,7 @@ def write_game_gif(game: Game, path: str | os.PathLike) -> None:
 def learner_policy(learner: Any, seed: int) -> Policy:
     """A trained learner's greedy action, the leaderboard's headline policy, in the game
     reset with ``seed``: its ties broken by that game's own tie generator
-    (:func:`pb_bench.evaluation.tie_generator`, ``protocol.md``)."""
+    (:func:`pb_bench.running.evaluation.tie_generator`, ``protocol.md``)."""
     rng = tie_generator(seed)
     return lambda observations: learner.act(observations, deterministic=True, rng=rng)
 

@@ -26,11 +26,11 @@ within the Box, else one line naming the agent, the first bad action and what wa
 expected; nothing is rounded, cast or broadcast. An error raised by the agent's own code
 is one line too, saying that the policy receives a batch.
 
-The agent is evaluated exactly as every leaderboard row (:mod:`pb_bench.evaluation`):
+The agent is evaluated exactly as every leaderboard row (:mod:`pb_bench.running.evaluation`):
 the env with its leaderboard keywords, ``episodes`` held-out episodes from the
 evaluation seed, greedy (the headline) and stochastic. The row printed gives the greedy
 mean with its 95% bootstrap confidence interval over the episodes
-(:func:`pb_bench.stats.summarize`), its IQM, the stochastic mean, the episodes, and the
+(:func:`pb_bench.reporting.stats.summarize`), its IQM, the stochastic mean, the episodes, and the
 share of the greedy decisions that were ties (a saved learner's; "–" for an agent whose
 preferences the bench does not see).
 """
@@ -52,8 +52,9 @@ import numpy as np
 import agents
 import pb_envs
 from agents.episodes import Decide
-from pb_bench import stats
-from pb_bench.evaluation import (
+from pb_bench.commands.memory import check_episodes_fit
+from pb_bench.reporting import stats
+from pb_bench.running.evaluation import (
     EpisodeTies,
     MakeDecide,
     evaluate,
@@ -61,8 +62,7 @@ from pb_bench.evaluation import (
     metric_of,
     tie_generator,
 )
-from pb_bench.experiments import env_kwargs, evaluation_settings
-from pb_bench.memory import check_episodes_fit
+from pb_bench.running.experiments import env_kwargs, evaluation_settings
 from pb_core.checks import check_choice, check_positive_int
 
 
@@ -225,7 +225,7 @@ def evaluate_agent(
     experiments_dir: str | os.PathLike | None = None,
 ) -> dict[str, Any]:
     """The leaderboard row of the agent ``spec`` on ``env_id``: label, metric, episodes,
-    the greedy :class:`pb_bench.stats.Summary` and the stochastic mean, the evaluation."""
+    the greedy :class:`pb_bench.reporting.stats.Summary` and the stochastic mean, the evaluation."""
     check_choice("env id", env_id, pb_envs.ENV_IDS)
     settings = evaluation_settings("paper", experiments_dir)
     episodes = settings["episodes"] if episodes is None else episodes

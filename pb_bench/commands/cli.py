@@ -15,13 +15,14 @@ import numpy as np
 
 import pb_envs
 from demos import record as demos_record
-from pb_bench import evaluate, leaderboard, train
-from pb_bench.controllers import all_controller_names, controllers_for
-from pb_bench.experiments import PROFILES
-from pb_bench.help_text import plain_text
-from pb_bench.report_data import DEFAULT_OUT, DEFAULT_RESULTS
+from pb_bench.commands import evaluate, train
+from pb_bench.commands.help_text import plain_text
+from pb_bench.commands.rollout import rollout
+from pb_bench.reporting.tables import DEFAULT_OUT, DEFAULT_RESULTS
 from pb_bench.results import profile_dirs
-from pb_bench.rollout import rollout
+from pb_bench.running import leaderboard
+from pb_bench.running.controllers import all_controller_names, controllers_for
+from pb_bench.running.experiments import PROFILES
 
 
 def _env_id(value: str) -> str:
@@ -119,7 +120,7 @@ def cmd_record(args: argparse.Namespace) -> int:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    from pb_bench.report import write_report  # seaborn and matplotlib load only here
+    from pb_bench.reporting.report import write_report  # seaborn and matplotlib load only here
 
     results_dir, out_dir = profile_dirs(args.profile)
     results_dir = args.results or results_dir
@@ -154,7 +155,7 @@ ROLLOUT_DESCRIPTION = """\
 Run episodes of a reference controller on the env's native vector env, and print the
 mean and standard deviation over the episodes of the env's headline metric, the steps and
 the return, and, on an env with a goal, how often the goal was reached. The seed is split
-into the env's and the controller's (pb_bench.rollout), so the same seed gives the same
+into the env's and the controller's (pb_bench.commands.rollout), so the same seed gives the same
 numbers."""
 
 
@@ -207,12 +208,13 @@ def build_parser() -> argparse.ArgumentParser:
     demos_record.add_arguments(record_parser)
     record_parser.set_defaults(run=cmd_record)
     report_parser = _add_parser(
-        commands, "report", "the result files into LEADERBOARD.md and figures (pb_bench.report)",
+        commands, "report",
+        "the result files into LEADERBOARD.md and figures (pb_bench.reporting.report)",
         "Read the leaderboard's result files and write LEADERBOARD.md (the tables and the "
         "paper's claims' verdicts) and figures/fig1.png ... fig7.png into --out, printing "
         "each stage as it starts. For the paper profile into the default --out, a README.md "
-        "in the current directory with the leaderboard block (pb_bench.report.README_START) "
-        "gets Figure 4 and its table.",
+        "in the current directory with the leaderboard block "
+        "(pb_bench.reporting.report.README_START) gets Figure 4 and its table.",
     )
     report_parser.add_argument("--profile", default="paper", choices=PROFILES,
                                help="report this profile's current cells (default: paper)")

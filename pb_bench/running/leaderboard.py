@@ -1,21 +1,21 @@
 """``pb-bench leaderboard``: run every cell of the paper's figures that has no result yet.
 
-The figures (:mod:`pb_bench.experiments`) are expanded into cells under a profile
+The figures (:mod:`pb_bench.running.experiments`) are expanded into cells under a profile
 (``smoke``: tiny budgets, the whole pipeline in minutes; ``paper``: the paper's
 budgets). A cell whose result file exists and is valid (:mod:`pb_bench.results`: same
 hash, same config) and whose kept policy, if its figure keeps one, loads is skipped (a
 truncated or damaged ``.policy.json`` has its cell run again, with a line saying so);
-the others run on the executor (:mod:`pb_bench.executors`, local processes or Dask)
+the others run on the executor (:mod:`pb_bench.running.executors`, local processes or Dask)
 and each result is written by this process, atomically, as soon as its cell finishes.
 So a killed run resumes where it stopped: the cells it finished are kept as they are,
 the one it was running is run again, and no partial file is ever read (the temporary
 files a killed run leaves are deleted when the next run starts). Cells that are the
-same run in several figures are run once (:mod:`pb_bench.reuse`). A progress bar shows
+same run in several figures are run once (:mod:`pb_bench.running.reuse`). A progress bar shows
 the cells done out of the expansion's total and an ETA.
 
 SIGINT (Ctrl-C) and SIGTERM stop the command: its workers are terminated, the cells
 finished are kept, and one line says so (status 130 or 143). Its workers also exit by
-themselves within a second when the command is killed (:mod:`pb_bench.executors`).
+themselves within a second when the command is killed (:mod:`pb_bench.running.executors`).
 
 One run at a time writes a results directory: the run holds an exclusive lock on
 ``<results>/.leaderboard.lock`` (released by the system however the run ends).
@@ -36,9 +36,6 @@ from pathlib import Path
 from tqdm import tqdm
 
 import agents
-from pb_bench.cells import run_cell
-from pb_bench.executors import EXECUTORS, run_tasks
-from pb_bench.experiments import FIGURES, PROFILES, Cell, expand
 from pb_bench.results import (
     DEFAULT_RESULTS_DIR,
     config_hash,
@@ -47,7 +44,16 @@ from pb_bench.results import (
     remove_temporary_files,
     write_result,
 )
-from pb_bench.reuse import can_serve, derived_result, own_result, representatives, run_identity
+from pb_bench.running.cells import run_cell
+from pb_bench.running.executors import EXECUTORS, run_tasks
+from pb_bench.running.experiments import FIGURES, PROFILES, Cell, expand
+from pb_bench.running.reuse import (
+    can_serve,
+    derived_result,
+    own_result,
+    representatives,
+    run_identity,
+)
 from pb_core.checks import check_choice, check_positive_int
 from pb_core.files import check_output_directory
 
@@ -57,7 +63,7 @@ LOCK_NAME = ".leaderboard.lock"
 @dataclass(frozen=True)
 class RunSummary:
     """What a run did: the cells it ran, the cells it took from a run of the same identity
-    (:mod:`pb_bench.reuse`), skipped (already done) and that failed (with why)."""
+    (:mod:`pb_bench.running.reuse`), skipped (already done) and that failed (with why)."""
 
     ran: int
     reused: int

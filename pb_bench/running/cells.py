@@ -1,14 +1,14 @@
-"""Running one cell of the leaderboard (:mod:`pb_bench.experiments`) into its result
+"""Running one cell of the leaderboard (:mod:`pb_bench.running.experiments`) into its result
 document (:mod:`pb_bench.results` gives the format).
 
 A **learner** cell builds ``agents.LEARNERS[learner](**params)`` (with the cell's
-demonstrations, :mod:`pb_bench.demonstrations`), trains it ``iterations`` iterations with
-``seed`` on :func:`pb_bench.envs.training_env` under the cell's protocol, and evaluates
-it (:mod:`pb_bench.evaluation`) after every ``evaluation.every``-th iteration and after
+demonstrations, :mod:`pb_bench.running.demonstrations`), trains it ``iterations`` iterations with
+``seed`` on :func:`pb_bench.running.envs.training_env` under the cell's protocol, and evaluates
+it (:mod:`pb_bench.running.evaluation`) after every ``evaluation.every``-th iteration and after
 the last. Its history is the learner's per-iteration records; its ``env_steps`` the
 training steps (evaluation steps are not counted). A cell of a figure with
 ``expected_reward`` also records Figure 5's normalised expected reward per iteration
-(:mod:`pb_bench.expected_reward`); one with ``save_policies`` returns the final learner
+(:mod:`pb_bench.running.expected_reward`); one with ``save_policies`` returns the final learner
 (``learner.save``'s JSON text) for the runner to store beside the result.
 
 A **controller** cell evaluates the reference controller once, at iteration 0; it has
@@ -36,12 +36,12 @@ from pathlib import Path
 from typing import Any
 
 import agents
-from pb_bench.demonstrations import resolve_demonstrations
-from pb_bench.envs import training_env
-from pb_bench.evaluation import controller_policy, evaluate, learner_policy, metric_of
-from pb_bench.expected_reward import normalised_expected_reward
-from pb_bench.experiments import Cell
 from pb_bench.results import FORMAT_VERSION, config_hash
+from pb_bench.running.demonstrations import resolve_demonstrations
+from pb_bench.running.envs import training_env
+from pb_bench.running.evaluation import controller_policy, evaluate, learner_policy, metric_of
+from pb_bench.running.expected_reward import normalised_expected_reward
+from pb_bench.running.experiments import Cell
 from pb_envs.reference import optimal_steps
 
 

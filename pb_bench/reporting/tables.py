@@ -15,7 +15,7 @@ learner, config, params, controller, label, variant (the grid coordinates of Fig
 ``policy_file``, where the runner saved the cell's final learner, is relative to
 ``<results>`` (:mod:`pb_bench.results`) and must be a file there; ``reused_from`` names
 the result of the same run in another figure that the runner copied the numbers from
-(:mod:`pb_bench.reuse`). The
+(:mod:`pb_bench.running.reuse`). The
 **hash** is :func:`config_hash` of the config: the first 16 hex digits of the SHA-256 of
 its canonical JSON (keys sorted, no spaces, ASCII); a file whose hash is not its
 config's, whose name is not ``<hash>.json`` or whose folder is not its figure is an
@@ -55,7 +55,7 @@ import pandas as pd
 
 FORMAT_VERSION = 1
 REUSED_FROM = re.compile(r"^fig[1-7]/[0-9a-f]{16}\.json$")
-"""``reused_from``: the result file a copied result came from (:mod:`pb_bench.reuse`)."""
+"""``reused_from``: the result file a copied result came from (:mod:`pb_bench.running.reuse`)."""
 DEFAULT_OUT = Path("leaderboard")
 """Where the committed leaderboard lives: ``LEADERBOARD.md``, ``figures/``, ``results/``."""
 DEFAULT_RESULTS = DEFAULT_OUT / "results"

@@ -7,8 +7,8 @@ stream and the controller's, so the two never draw the same numbers.
 from __future__ import annotations
 
 from agents.episodes import make_vector_env, run_episodes
-from pb_bench.controllers import make_controller
-from pb_bench.memory import check_episodes_fit
+from pb_bench.commands.memory import check_episodes_fit
+from pb_bench.running.controllers import make_controller
 from pb_core.checks import check_positive_int
 from pb_core.seeds import seed_int, split_seed
 from pb_core.trajectory import Trajectory
