@@ -37,7 +37,8 @@ import numpy as np
 
 import agents
 import pb_envs  # noqa: F401  (registers the env ids)
-from pb_bench.reporting.tables import load_results, read_result
+from pb_bench.reporting.tables import load_results
+from pb_bench.results import read_result
 from pb_bench.running.envs import training_env
 from pb_bench.running.evaluation import EpisodeTies, evaluate, learner_policy
 

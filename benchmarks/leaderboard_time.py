@@ -21,8 +21,7 @@ from collections import defaultdict
 from collections.abc import Mapping
 from typing import Any
 
-from pb_bench.reporting.tables import DEFAULT_RESULTS, FIGURES
-from pb_bench.results import collect, config_hash
+from pb_bench.results import DEFAULT_RESULTS_DIR, FIGURES, collect, config_hash
 from pb_bench.running.experiments import expand
 from pb_bench.running.reuse import run_identity
 
@@ -39,7 +38,7 @@ def _keys(config: Mapping[str, Any]) -> tuple[tuple, tuple]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--results", default=str(DEFAULT_RESULTS))
+    parser.add_argument("--results", default=str(DEFAULT_RESULTS_DIR))
     args = parser.parse_args()
 
     cells = expand("paper")

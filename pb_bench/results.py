@@ -1,64 +1,112 @@
-"""The leaderboard's result files: where a cell's result lives, writing it, finding it again.
+"""The leaderboard's result files, the one owner of their format: the hash, the version,
+the layout, writing a file, finding it again and reading it back checked. The runner
+(:mod:`pb_bench.running`) writes them and the report (:mod:`pb_bench.reporting`) reads
+them; neither defines any of this, and nothing here imports pandas.
 
-Layout. One JSON file per cell, ``<results_dir>/<figure>/<hash>.json`` (default
-``results_dir``: :data:`DEFAULT_RESULTS_DIR`, ``leaderboard/results``), ``hash`` being
-:func:`config_hash` of the cell's config: the first 16 hex digits of the SHA-256 of its
-canonical JSON (keys sorted, separators ``(",", ":")``). A figure that keeps its
-policies (``save_policies``) stores a learner cell's final learner beside it,
-``<figure>/<hash>.policy.json`` (``agents.load`` reads it), and the result names it in
-``policy_file``, relative to ``results_dir``. The format (version 1), its reader and
-its checks are :mod:`pb_bench.reporting.tables`'s (:func:`read_result`).
+**Format** (version :data:`FORMAT_VERSION`, 1). A result file is one cell of the
+leaderboard, a JSON object::
 
-Writing. Files are written to a temporary name beside their target and renamed
+    {"format_version": 1, "hash": "<16 hex>", "config": {...}, "package_version": ...,
+     "git_commit": ..., "metric": ..., "higher_is_better": ..., "history": [...],
+     "evaluations": [...], "expected_reward": [...] | null, "env_steps": ...,
+     "wall_time": ..., "policy_file": "<figure>/<hash>.policy.json" (optional),
+     "reused_from": "<figure>/<hash>.json" (optional)}
+
+``config`` holds figure (one of :data:`FIGURES`), env_id, env_kwargs, kind (one of
+:data:`KINDS`), learner, config, params, controller, label, variant (the grid
+coordinates of Figures 1-3), protocol (one of :data:`PROTOCOLS`), seed, iterations,
+n_trajectories, evaluation and demonstrations (:data:`pb_bench.running.experiments.CELL_KEYS`);
+``policy_file`` names where the runner saved the cell's final learner, relative to the
+results directory, and must be a file there; ``reused_from`` names the result of the
+same run in another figure that the runner copied the numbers from
+(:mod:`pb_bench.running.reuse`).
+
+A learner's history holds iterations 1..``iterations`` in order; its **final score** is
+the greedy evaluation mean at its last evaluation (``protocol.md``); a controller or the
+optimum has one evaluation, at iteration 0, and an empty history. An evaluation's
+``mean`` is a summary of its ``per_episode`` values, which must not be empty: a file
+whose mean is not theirs (to :data:`MEAN_TOLERANCE`) was edited or damaged, and is
+refused rather than reported with either number. :func:`read_result` checks all of it;
+every problem with a file is one :class:`ResultFileError` line naming the file and the
+field.
+
+**Layout.** One file per cell, ``<results_dir>/<figure>/<hash>.json`` (default
+``results_dir``: :data:`DEFAULT_RESULTS_DIR`, ``leaderboard/results``; a profile's:
+:func:`profile_dirs`), ``hash`` being :func:`config_hash` of the cell's config: the first
+16 hex digits of the SHA-256 of its canonical JSON (keys sorted, separators
+``(",", ":")``, ASCII). A file whose hash is not its config's, whose name is not
+``<hash>.json`` or whose folder is not its figure is an error, so a changed config is
+never read as the old cell. Only files named ``<16 hex>.json`` one folder down are result
+files (:data:`RESULT_NAME`); anything else there (a saved learner, a temporary file of an
+atomic write) is not read. A figure that keeps its policies (``save_policies``) stores a
+learner cell's final learner beside its result, ``<figure>/<hash>.policy.json``
+(:func:`policy_path`; ``agents.load`` reads it), and the result names it in
+``policy_file``.
+
+**Writing.** Files are written to a temporary name beside their target and renamed
 (:mod:`pb_core.files`), so a killed run leaves whole files and possibly a temporary
 ``.<name>.*.tmp`` file, never a partial result; the policy is written before its result,
 since the result's existence is what marks the cell done. The files get the mode a plain
 ``open`` would give (0666 minus the umask: readable by the group as usual).
 
-Stale files. A cell whose config changed has a new hash, so a new file; the old file
+**Stale files.** A cell whose config changed has a new hash, so a new file; the old file
 stays in the figure's folder but is no cell of the current expansion: :func:`collect`
 reports it under ``ignored`` and never reads it as a result.
 """
 
 from __future__ import annotations
 
+import hashlib
+import json
+import math
 import os
 import re
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from pb_bench.reporting.tables import (
-    DEFAULT_OUT,
-    DEFAULT_RESULTS,
-    FORMAT_VERSION,
-    RESULT_NAME,
-    ResultFileError,
-    config_hash,
-    read_result,
-)
-from pb_bench.running.experiments import Cell
 from pb_core.files import write_atomically, write_json_atomically
 
-DEFAULT_RESULTS_DIR = DEFAULT_RESULTS
+if TYPE_CHECKING:  # named in annotations only: the runner's code is no part of the format
+    from pb_bench.running.experiments import Cell
 
-
-def profile_dirs(profile: str) -> tuple[Path, Path]:
-    """Where a profile's result files and its report go by default: the paper profile's
-    are the committed leaderboard (``leaderboard/results``, ``leaderboard/``); any other
-    profile's live apart, under ``leaderboard/<profile>/``, so that a smoke run never
-    mixes with the committed results."""
-    if profile == "paper":
-        return DEFAULT_RESULTS, DEFAULT_OUT
-    return DEFAULT_OUT / profile / "results", DEFAULT_OUT / profile
-
+FORMAT_VERSION = 1
+FIGURES: tuple[str, ...] = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "fig7")
+"""The figures of the paper: a result's ``config.figure``, its folder, and the experiment
+file ``pb_bench/experiments/<figure>.toml`` its cells come from."""
+PROFILES: tuple[str, ...] = ("smoke", "paper")
+"""The budgets every experiment file defines (:mod:`pb_bench.running.experiments`); each
+profile's results have their own directory (:func:`profile_dirs`)."""
+PROTOCOLS: tuple[str, ...] = ("paper", "authors")
+"""A cell's training protocol (``config.protocol``): the paper's starts, or the authors'
+fixed start (:mod:`pb_bench.running.envs`)."""
+KINDS: tuple[str, ...] = ("learner", "controller", "optimum")
+"""What a cell runs (``config.kind``)."""
+_HASH_FILE = r"[0-9a-f]{16}\.json"
+RESULT_NAME = re.compile(rf"^{_HASH_FILE}$")
+"""The name of a result file, ``<hash>.json``."""
+REUSED_FROM = re.compile(rf"^(?:{'|'.join(FIGURES)})/{_HASH_FILE}$")
+"""``reused_from``: the result file a copied result came from, ``<figure>/<hash>.json``
+(:mod:`pb_bench.running.reuse`)."""
 TEMPORARY_NAME = re.compile(r"^\..+\.tmp$")
 """The name of an atomic write's temporary file (:func:`pb_core.files.write_atomically`)."""
+MEAN_TOLERANCE = 1e-9
+"""How far an evaluation's ``mean`` may be from its per-episode values' mean (the
+runner's ``numpy.mean`` and ``math.fsum`` differ in the last bits)."""
+DEFAULT_OUT = Path("leaderboard")
+"""Where the committed leaderboard lives: ``LEADERBOARD.md``, ``figures/``, ``results/``."""
+DEFAULT_RESULTS_DIR = DEFAULT_OUT / "results"
+"""The committed leaderboard's result files, the paper profile's."""
 
 __all__ = [
+    "DEFAULT_OUT",
     "DEFAULT_RESULTS_DIR",
+    "FIGURES",
     "FORMAT_VERSION",
+    "KINDS",
+    "PROFILES",
+    "PROTOCOLS",
     "Collection",
     "ResultFileError",
     "collect",
@@ -69,8 +117,19 @@ __all__ = [
     "read_result",
     "remove_temporary_files",
     "result_path",
+    "result_paths",
     "write_result",
 ]
+
+
+class ResultFileError(ValueError):
+    """A result file that cannot be read as a cell: one line naming the file and field."""
+
+
+def config_hash(config: Mapping[str, Any]) -> str:
+    """The cell's name: 16 hex digits of the SHA-256 of the config's canonical JSON."""
+    text = json.dumps(config, sort_keys=True, separators=(",", ":"), ensure_ascii=True)
+    return hashlib.sha256(text.encode("ascii")).hexdigest()[:16]
 
 
 def result_path(results_dir: str | os.PathLike, config: dict[str, Any]) -> Path:
@@ -81,6 +140,30 @@ def result_path(results_dir: str | os.PathLike, config: dict[str, Any]) -> Path:
 def policy_path(results_dir: str | os.PathLike, config: dict[str, Any]) -> Path:
     """``<results_dir>/<figure>/<hash>.policy.json``, the cell's saved final learner."""
     return Path(results_dir) / config["figure"] / f"{config_hash(config)}.policy.json"
+
+
+def result_paths(results_dir: str | os.PathLike) -> list[Path]:
+    """The result files under ``results_dir``, sorted."""
+    root = Path(results_dir)
+    if not root.is_dir():
+        raise ValueError(f"invalid results directory {str(root)!r}: not a directory")
+    return sorted(
+        path
+        for folder in root.iterdir()
+        if folder.is_dir()
+        for path in folder.iterdir()
+        if RESULT_NAME.match(path.name) and path.is_file()
+    )
+
+
+def profile_dirs(profile: str) -> tuple[Path, Path]:
+    """Where a profile's result files and its report go by default: the paper profile's
+    are the committed leaderboard (``leaderboard/results``, ``leaderboard/``); any other
+    profile's live apart, under ``leaderboard/<profile>/``, so that a smoke run never
+    mixes with the committed results."""
+    if profile == "paper":
+        return DEFAULT_RESULTS_DIR, DEFAULT_OUT
+    return DEFAULT_OUT / profile / "results", DEFAULT_OUT / profile
 
 
 def write_result(
@@ -151,8 +234,8 @@ class Collection:
 
 
 def collect(results_dir: str | os.PathLike, cells: Sequence[Cell]) -> Collection:
-    """The results of ``cells`` (:func:`pb_bench.running.experiments.expand`) under ``results_dir``,
-    each checked (:func:`existing_result`)."""
+    """The results of ``cells`` (:func:`pb_bench.running.experiments.expand`) under
+    ``results_dir``, each checked (:func:`existing_result`)."""
     results, missing, expected = [], [], set()
     for cell in cells:
         expected.add(result_path(results_dir, cell.config))
@@ -170,3 +253,200 @@ def collect(results_dir: str | os.PathLike, cells: Sequence[Cell]) -> Collection
         if RESULT_NAME.match(path.name) and path not in expected
     )
     return Collection(results, missing, ignored)
+
+
+# ----- reading one file, checked ---------------------------------------------------
+
+_TYPES: dict[str, tuple[type, ...]] = {
+    "int": (int,),
+    "number": (int, float),
+    "str": (str,),
+    "bool": (bool,),
+    "object": (dict,),
+    "list": (list,),
+}
+
+
+class _Checker:
+    def __init__(self, path: Path) -> None:
+        self.path = path
+
+    def fail(self, field: str, problem: str) -> None:
+        raise ResultFileError(f"invalid result file '{self.path}': field '{field}' {problem}")
+
+    def get(self, mapping: Mapping[str, Any], key: str, prefix: str, kind: str,
+            nullable: bool = False) -> Any:
+        field = f"{prefix}{key}"
+        if key not in mapping:
+            self.fail(field, "is missing")
+        value = mapping[key]
+        if value is None and nullable:
+            return None
+        is_bool = isinstance(value, bool)
+        ok = isinstance(value, _TYPES[kind]) and (kind == "bool" or not is_bool)
+        if ok and kind == "number" and not math.isfinite(value):
+            self.fail(field, f"is {value!r}, expected a finite number")
+        if not ok:
+            expected = f"{'an' if kind[0] in 'aeiou' else 'a'} {kind}"
+            self.fail(field, f"is {value!r}, expected {expected}{' or null' if nullable else ''}")
+        return value
+
+    def choice(self, mapping: Mapping[str, Any], key: str, prefix: str,
+               choices: tuple[str, ...]) -> str:
+        value = self.get(mapping, key, prefix, "str")
+        if value not in choices:
+            self.fail(f"{prefix}{key}", f"is {value!r}, expected one of {', '.join(choices)}")
+        return value
+
+    def numbers(self, values: list[Any], field: str) -> None:
+        for k, value in enumerate(values):
+            if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(
+                value
+            ):
+                self.fail(f"{field}[{k}]", f"is {value!r}, expected a finite number")
+
+
+def read_result(path: str | os.PathLike) -> dict[str, Any]:
+    """One result file, checked (module docstring); :class:`ResultFileError` if not valid."""
+    path = Path(path)
+    check = _Checker(path)
+    try:
+        document = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise ResultFileError(
+            f"invalid result file '{path}': not readable JSON ({error})"
+        ) from None
+    if not isinstance(document, dict):
+        raise ResultFileError(f"invalid result file '{path}': expected a JSON object")
+    version = check.get(document, "format_version", "", "int")
+    if version != FORMAT_VERSION:
+        check.fail("format_version", f"is {version}, expected {FORMAT_VERSION} (the newest format)")
+    config = check.get(document, "config", "", "object")
+    _check_config(check, config)
+    digest = check.get(document, "hash", "", "str")
+    expected = config_hash(config)
+    if digest != expected:
+        check.fail("hash", f"is {digest!r} but the config hashes to {expected!r}")
+    if path.name != f"{digest}.json":
+        check.fail("hash", f"is {digest!r} but the file is named {path.name!r}")
+    if path.parent.name != config["figure"]:
+        check.fail(
+            "config.figure", f"is {config['figure']!r} but the file is in {path.parent.name!r}"
+        )
+    check.get(document, "package_version", "", "str")
+    check.get(document, "git_commit", "", "str", nullable=True)
+    check.get(document, "metric", "", "str")
+    check.get(document, "higher_is_better", "", "bool")
+    env_steps = check.get(document, "env_steps", "", "int")
+    if env_steps < 0:
+        check.fail("env_steps", f"is {env_steps}, expected an int >= 0")
+    check.get(document, "wall_time", "", "number")
+    _check_history(check, document, config)
+    _check_evaluations(check, document, config)
+    expected_reward = check.get(document, "expected_reward", "", "list", nullable=True)
+    if expected_reward is not None:
+        check.numbers(expected_reward, "expected_reward")
+        if len(expected_reward) != config["iterations"]:
+            check.fail(
+                "expected_reward",
+                f"holds {len(expected_reward)} values, expected one per iteration "
+                f"({config['iterations']})",
+            )
+    if "reused_from" in document:
+        # Provenance only: a copied result holds all its numbers, so it stays valid when
+        # its source is not there (a figure's folder copied on its own).
+        source = check.get(document, "reused_from", "", "str")
+        if not REUSED_FROM.match(source) or source == f"{path.parent.name}/{path.name}":
+            check.fail("reused_from", f"is {source!r}, expected another result file's name, "
+                       "<figure>/<hash>.json")
+    if "policy_file" in document:
+        policy = check.get(document, "policy_file", "", "str")
+        if not (path.parent.parent / policy).is_file():
+            check.fail("policy_file", f"is {policy!r}, not a file in the results directory")
+    return document
+
+
+def _check_config(check: _Checker, config: dict[str, Any]) -> None:
+    prefix = "config."
+    check.choice(config, "figure", prefix, FIGURES)
+    check.get(config, "env_id", prefix, "str")
+    check.get(config, "env_kwargs", prefix, "object")
+    kind = check.choice(config, "kind", prefix, KINDS)
+    learner = check.get(config, "learner", prefix, "str", nullable=True)
+    check.get(config, "config", prefix, "str", nullable=True)
+    check.get(config, "params", prefix, "object")
+    controller = check.get(config, "controller", prefix, "str", nullable=True)
+    if kind == "learner" and learner is None:
+        check.fail("config.learner", "is null, expected the learner's name for a learner cell")
+    if kind == "controller" and controller is None:
+        check.fail("config.controller", "is null, expected the controller's name")
+    if not check.get(config, "label", prefix, "str"):
+        check.fail("config.label", "is empty, expected the row's name")
+    check.get(config, "variant", prefix, "object")
+    check.choice(config, "protocol", prefix, PROTOCOLS)
+    for key in ("seed", "iterations", "n_trajectories"):
+        if check.get(config, key, prefix, "int") < 0:
+            check.fail(f"config.{key}", f"is {config[key]}, expected an int >= 0")
+    check.get(config, "evaluation", prefix, "object")
+    check.get(config, "demonstrations", prefix, "str", nullable=True)
+
+
+def _check_history(check: _Checker, document: dict[str, Any], config: dict[str, Any]) -> None:
+    history = check.get(document, "history", "", "list")
+    expected = config["iterations"] if config["kind"] == "learner" else 0
+    if len(history) != expected:
+        check.fail("history", f"holds {len(history)} iterations, expected {expected}")
+    for k, entry in enumerate(history):
+        prefix = f"history[{k}]."
+        if not isinstance(entry, dict):
+            check.fail(f"history[{k}]", "is not an object")
+        if check.get(entry, "iteration", prefix, "int") != k + 1:
+            check.fail(f"{prefix}iteration", f"is {entry['iteration']}, expected {k + 1}")
+        check.get(entry, "env_steps", prefix, "int")
+        check.get(entry, "mean_metric", prefix, "number")
+
+
+def _check_evaluations(check: _Checker, document: dict[str, Any], config: dict[str, Any]) -> None:
+    evaluations = check.get(document, "evaluations", "", "list")
+    if not evaluations:
+        check.fail("evaluations", "is empty, expected at least one evaluation")
+    if config["kind"] != "learner" and len(evaluations) != 1:
+        check.fail(
+            "evaluations", f"holds {len(evaluations)} entries, expected 1 for a reference row"
+        )
+    previous = -1
+    for k, entry in enumerate(evaluations):
+        prefix = f"evaluations[{k}]."
+        if not isinstance(entry, dict):
+            check.fail(f"evaluations[{k}]", "is not an object")
+        iteration = check.get(entry, "iteration", prefix, "int")
+        if iteration <= previous:
+            check.fail(
+                f"{prefix}iteration", f"is {iteration}, expected iterations in increasing order"
+            )
+        previous = iteration
+        for mode in ("greedy", "stochastic"):
+            result = check.get(entry, mode, prefix, "object", nullable=mode == "stochastic")
+            if result is None:
+                continue
+            mean = check.get(result, "mean", f"{prefix}{mode}.", "number")
+            field = f"{prefix}{mode}.per_episode"
+            values = check.get(result, "per_episode", f"{prefix}{mode}.", "list")
+            check.numbers(values, field)
+            if not values:
+                check.fail(field, "is empty, expected the value of each evaluation episode")
+            recomputed = math.fsum(values) / len(values)
+            if not math.isclose(mean, recomputed, rel_tol=MEAN_TOLERANCE, abs_tol=MEAN_TOLERANCE):
+                check.fail(f"{prefix}{mode}.mean", f"is {mean!r} but the mean of its {len(values)} "
+                           f"per_episode values is {recomputed!r} (an edited or damaged file)")
+            if mode == "greedy" and "tie_fraction" in result:
+                ties = check.get(result, "tie_fraction", f"{prefix}{mode}.", "number")
+                if not 0.0 <= ties <= 1.0:
+                    check.fail(f"{prefix}{mode}.tie_fraction",
+                               f"is {ties!r}, expected a fraction in [0, 1]")
+    if config["kind"] == "learner" and previous != config["iterations"]:
+        check.fail(
+            "evaluations",
+            f"end at iteration {previous}, expected an evaluation after the last iteration "
+            f"({config['iterations']})",
+        )

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from pb_bench.reporting.tables import config_hash
+from pb_bench.results import config_hash
 from pb_core.files import write_json_atomically
 
 CORRIDOR, MOUNTAIN_CAR, ACROBOT = "CorridorWorld-PB-v0", "MountainCar-PB-v0", "Acrobot-PB-v0"

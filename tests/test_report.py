@@ -20,7 +20,8 @@ from pb_bench.reporting.aggregate import row_table
 from pb_bench.reporting.claims import evaluate_claims
 from pb_bench.reporting.figures import greedy_map
 from pb_bench.reporting.report import leaderboard_markdown, write_report
-from pb_bench.reporting.tables import ResultFileError, config_hash, load_results
+from pb_bench.reporting.tables import load_results
+from pb_bench.results import ResultFileError, config_hash
 
 import report_fixture as fx
 

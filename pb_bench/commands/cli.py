@@ -18,11 +18,9 @@ from demos import record as demos_record
 from pb_bench.commands import evaluate, train
 from pb_bench.commands.help_text import plain_text
 from pb_bench.commands.rollout import rollout
-from pb_bench.reporting.tables import DEFAULT_OUT, DEFAULT_RESULTS
-from pb_bench.results import profile_dirs
+from pb_bench.results import DEFAULT_OUT, DEFAULT_RESULTS_DIR, PROFILES, profile_dirs
 from pb_bench.running import leaderboard
 from pb_bench.running.controllers import all_controller_names, controllers_for
-from pb_bench.running.experiments import PROFILES
 
 
 def _env_id(value: str) -> str:
@@ -223,7 +221,7 @@ def build_parser() -> argparse.ArgumentParser:
                                "profile's current cells")
     report_parser.add_argument("--results", metavar="DIR",
                                help="the result files' directory (default: the profile's, "
-                               f"{DEFAULT_RESULTS} for paper, leaderboard/<profile>/results)")
+                               f"{DEFAULT_RESULTS_DIR} for paper, leaderboard/<profile>/results)")
     report_parser.add_argument("--out", metavar="DIR",
                                help="where LEADERBOARD.md and figures/ go (default: "
                                f"{DEFAULT_OUT}/ for paper, leaderboard/<profile>/); in an "

@@ -27,7 +27,8 @@ import pb_envs
 from agents import configs
 from agents.base import IterationRecord
 from pb_bench.commands.memory import check_episodes_fit
-from pb_bench.running.envs import PROTOCOLS, training_env
+from pb_bench.results import PROTOCOLS
+from pb_bench.running.envs import training_env
 from pb_bench.running.experiments import env_kwargs
 from pb_core.checks import check_choice, check_positive_int, check_seed
 from pb_core.files import check_output_path

@@ -34,7 +34,8 @@ import numpy as np
 import pandas as pd
 from PIL import Image
 
-from pb_bench.reporting.tables import Results, read_result
+from pb_bench.reporting.tables import Results
+from pb_bench.results import read_result
 from pb_bench.running.evaluation import tie_generator
 from pb_core.checks import check_choice
 from pb_core.files import write_atomically

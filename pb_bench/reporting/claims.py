@@ -37,7 +37,8 @@ import pandas as pd
 
 from pb_bench.reporting import stats
 from pb_bench.reporting.aggregate import format_interval, format_number, per_seed_curves
-from pb_bench.reporting.tables import PROTOCOLS, Results
+from pb_bench.reporting.tables import Results
+from pb_bench.results import PROTOCOLS
 
 NEAR_OPTIMUM = 1.2
 ALIKE = 1.25

@@ -62,8 +62,8 @@ from pb_bench.reporting.figures import (
     policies_figure,
     policy_choices,
 )
-from pb_bench.reporting.tables import FIGURES, FORMAT_VERSION, Results, load_results
-from pb_bench.results import collect, result_path
+from pb_bench.reporting.tables import Results, load_results
+from pb_bench.results import FIGURES, FORMAT_VERSION, collect, result_path
 from pb_bench.running.experiments import expand
 from pb_core.files import check_output_directory, check_output_path, write_atomically
 

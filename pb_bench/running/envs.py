@@ -20,9 +20,8 @@ from typing import Any
 import gymnasium as gym
 from gymnasium.vector import AutoresetMode
 
+from pb_bench.results import PROTOCOLS
 from pb_core.checks import check_choice, check_positive_int
-
-PROTOCOLS = ("paper", "authors")
 
 
 def _vector_env(env_id: str, num_envs: int, **kwargs: Any) -> gym.vector.VectorEnv:

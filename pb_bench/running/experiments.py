@@ -96,6 +96,7 @@ import gymnasium as gym
 import agents
 import pb_envs
 from agents.configs import available, named_params
+from pb_bench.results import FIGURES, PROFILES, PROTOCOLS
 from pb_bench.running.controllers import controllers_for
 from pb_bench.running.demonstrations import DEMONSTRATION_ENVS
 from pb_core.checks import is_int
@@ -103,12 +104,6 @@ from pb_envs.reference import optimal_steps
 
 SHIPPED = resources.files("pb_bench").joinpath("experiments")
 """The shipped experiment files' folder, ``pb_bench/experiments`` (package data, no code)."""
-
-FIGURES: tuple[str, ...] = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "fig7")
-"""The figures of the paper, each a file ``<name>.toml``."""
-
-PROFILES: tuple[str, ...] = ("smoke", "paper")
-PROTOCOLS: tuple[str, ...] = ("paper", "authors")
 
 CELL_KEYS: tuple[str, ...] = (
     "figure", "env_id", "env_kwargs", "kind", "learner", "config", "params", "controller",
@@ -500,7 +495,7 @@ def expand(
     only: Sequence[str] | None = None,
     experiments_dir: str | os.PathLike | None = None,
 ) -> list[Cell]:
-    """Every cell of the figures ``only`` (all of :data:`FIGURES` when None) under
+    """Every cell of the figures ``only`` (all of :data:`pb_bench.results.FIGURES` when None) under
     ``profile``, figure by figure."""
     figures = list(FIGURES if only is None else only)
     for figure in figures:

@@ -38,6 +38,8 @@ from tqdm import tqdm
 import agents
 from pb_bench.results import (
     DEFAULT_RESULTS_DIR,
+    FIGURES,
+    PROFILES,
     config_hash,
     existing_result,
     profile_dirs,
@@ -46,7 +48,7 @@ from pb_bench.results import (
 )
 from pb_bench.running.cells import run_cell
 from pb_bench.running.executors import EXECUTORS, run_tasks
-from pb_bench.running.experiments import FIGURES, PROFILES, Cell, expand
+from pb_bench.running.experiments import Cell, expand
 from pb_bench.running.reuse import (
     can_serve,
     derived_result,
