@@ -26,6 +26,7 @@ from typing import Any, TypeVar
 import numpy as np
 
 from pb_core.checks import is_int
+from pb_core.schema import FieldChecker, is_finite_number
 
 FORMAT_VERSION = 2
 KEYS = ("learner", "params", "observation_shape", "state")
@@ -96,6 +97,10 @@ class Fields:
     ):
         """``keys``: the fields the object holds and no other (:meth:`only`)."""
         self.path, self.name = path, name
+        self._check = FieldChecker(
+            lambda key, problem: file_error(path, f"{name}.{key} {problem}"),
+            wording=lambda value, expected: f"{shown(value)}: expected {expected}",
+        )
         if not isinstance(values, dict):
             raise file_error(path, f"{name} {shown(values)}: expected a JSON object")
         self._values = values
@@ -116,16 +121,14 @@ class Fields:
 
     def fail(self, key: str, problem: str) -> ValueError:
         """The error of the field ``key``: ``NAME.KEY PROBLEM``."""
-        return file_error(self.path, f"{self.name}.{key} {problem}")
+        return self._check.fail(key, problem)
 
     def error(self, detail: str) -> ValueError:
         """An error of the file that is not one field's (two that disagree)."""
         return file_error(self.path, detail)
 
     def get(self, key: str) -> Any:
-        if key not in self._values:
-            raise self.fail(key, "is missing")
-        return self._values[key]
+        return self._check.present(self._values, key)
 
     def object(self, key: str, keys: Sequence[str] | None = None) -> Fields:
         """The JSON object in the field ``key`` (holding the fields ``keys``)."""
@@ -133,26 +136,21 @@ class Fields:
 
     def integer(self, key: str, low: int, high: int | None = None) -> int:
         value = self.get(key)
-        if not is_int(value) or value < low or (high is not None and value > high):
-            bounds = f">= {low}" if high is None else f"in {low}..{high}"
-            raise self.fail(key, f"{shown(value)}: expected an int {bounds}")
+        if high is None:
+            return self._check.integer(value, key, low)
+        self._check.expect(is_int(value) and low <= value <= high, key, value,
+                           f"an int in {low}..{high}")
         return int(value)
 
     def number(self, key: str, low: float, high: float, what: str) -> float:
         """A finite number in ``(low, high]``; ``what`` says what it is."""
         value = self.get(key)
-        if (
-            not isinstance(value, int | float) or isinstance(value, bool)
-            or not np.isfinite(value) or not low < value <= high
-        ):
-            raise self.fail(key, f"{shown(value)}: expected a number > {low} and <= {high}, {what}")
+        self._check.expect(is_finite_number(value) and low < value <= high, key, value,
+                           f"a number > {low} and <= {high}, {what}")
         return float(value)
 
     def text(self, key: str, what: str) -> str:
-        value = self.get(key)
-        if not isinstance(value, str):
-            raise self.fail(key, f"{shown(value)}: expected a string, {what}")
-        return value
+        return self._check.string(self.get(key), key, expected=f"a string, {what}")
 
     def array(
         self, key: str, shape: Sequence[int | str], what: str, integer: bool = False

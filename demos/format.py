@@ -48,7 +48,6 @@ import importlib
 import importlib.metadata
 import inspect
 import json
-import math
 import os
 import zipfile
 import zlib
@@ -64,6 +63,7 @@ from gymnasium import spaces
 import pb_envs
 from pb_core.checks import is_int
 from pb_core.files import write_atomically
+from pb_core.schema import FieldChecker
 
 FORMAT = "policyboost-bench-demos"
 FORMAT_VERSION = 1
@@ -149,63 +149,53 @@ def digest(array: np.ndarray) -> str:
     return hashlib.sha256(np.ascontiguousarray(array).tobytes()).hexdigest()
 
 
-class _Checker:
+class _Checker(FieldChecker):
     """The checks of one episode, each raising a :class:`DemoFileError` for it."""
 
     def __init__(self, where: str, index: int, action_spaces: dict[str, Any]):
-        self.where, self.index, self.action_spaces = where, index, action_spaces
-
-    def fail(self, field_name: str, problem: str) -> DemoFileError:
-        return DemoFileError(self.where, self.index, field_name, problem)
+        super().__init__(
+            lambda field_name, problem: DemoFileError(where, index, field_name, problem),
+            wording=lambda value, expected: f"{value!r} is not {expected}", missing="missing",
+        )
+        self.index, self.action_spaces = index, action_spaces
 
     def metadata(self, record: Any) -> dict[str, Any]:
         if not isinstance(record, dict):
             raise self.fail("episodes", f"expected a JSON object, got {type(record).__name__}")
         for name in REQUIRED_FIELDS:
-            if name not in record:
-                raise self.fail(name, "missing")
+            self.present(record, name)
         unknown = sorted(set(record) - set(REQUIRED_FIELDS) - set(OPTIONAL_FIELDS))
         if unknown:
             raise self.fail(unknown[0], "not a field of format version 1")
-        self.string("env_id", record["env_id"])
+        self.string(record["env_id"], "env_id", non_empty=True)
         if record["env_id"] not in gym.registry:
             raise self.fail(
                 "env_id",
                 f"{record['env_id']!r} is not a registered env id (expected one of "
                 f"{', '.join(pb_envs.ENV_IDS)})",
             )
-        self.string("package_version", record["package_version"])
-        self.string("source", record["source"])
-        if not isinstance(record["env_kwargs"], dict):
-            raise self.fail("env_kwargs", f"expected a JSON object, got {record['env_kwargs']!r}")
-        if not is_int(record["seed"]) or record["seed"] < 0:
-            raise self.fail("seed", f"{record['seed']!r} is not a non-negative int")
-        if not is_int(record["length"]) or record["length"] < 1:
-            raise self.fail("length", f"{record['length']!r} is not an int >= 1")
-        score = record["score"]
-        if not (isinstance(score, int | float) and not isinstance(score, bool)) or not (
-            math.isfinite(score)
-        ):
-            raise self.fail("score", f"{score!r} is not a finite number")
+        self.string(record["package_version"], "package_version", non_empty=True)
+        self.string(record["source"], "source", non_empty=True)
+        self.json_object(record["env_kwargs"], "env_kwargs")
+        self.integer(record["seed"], "seed", 0, expected="a non-negative int")
+        self.integer(record["length"], "length", 1)
+        self.number(record["score"], "score")
         for flag in ("terminated", "truncated", "goal_reached"):
-            if not isinstance(record[flag], bool):
-                raise self.fail(flag, f"{record[flag]!r} is not a bool")
+            self.boolean(record[flag], flag)
         if not (record["terminated"] or record["truncated"]):
             raise self.fail(
                 "terminated", "the episode is neither terminated nor truncated: not finished"
             )
         if record["goal_reached"] and not record["terminated"]:
             raise self.fail("goal_reached", "true, but the episode did not terminate")
-        if not isinstance(record["sha256"], dict):
-            raise self.fail("sha256", f"expected a JSON object, got {record['sha256']!r}")
-        if not isinstance(record.get("details", {}), dict):
-            raise self.fail("details", f"expected a JSON object, got {record['details']!r}")
+        self.json_object(record["sha256"], "sha256")
+        self.json_object(record.get("details", {}), "details")
         self.action_space(record["env_id"], record["env_kwargs"])
         return record
 
-    def string(self, name: str, value: Any) -> None:
-        if not isinstance(value, str) or not value:
-            raise self.fail(name, f"{value!r} is not a non-empty string")
+    def json_object(self, value: Any, name: str) -> None:
+        if not isinstance(value, dict):
+            raise self.fail(name, f"expected a JSON object, got {value!r}")
 
     def action_space(self, env_id: str, env_kwargs: dict[str, Any]) -> spaces.Discrete:
         key = json.dumps([env_id, env_kwargs], sort_keys=True)

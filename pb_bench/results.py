@@ -67,6 +67,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from pb_core.files import write_atomically, write_json_atomically
+from pb_core.schema import FieldChecker, is_number
 
 if TYPE_CHECKING:  # named in annotations only: the runner's code is no part of the format
     from pb_bench.running.experiments import Cell
@@ -257,53 +258,41 @@ def collect(results_dir: str | os.PathLike, cells: Sequence[Cell]) -> Collection
 
 # ----- reading one file, checked ---------------------------------------------------
 
-_TYPES: dict[str, tuple[type, ...]] = {
-    "int": (int,),
-    "number": (int, float),
-    "str": (str,),
-    "bool": (bool,),
-    "object": (dict,),
-    "list": (list,),
-}
+class _Checker(FieldChecker):
+    """The checks of one result file: every failure names the file and the field."""
 
-
-class _Checker:
     def __init__(self, path: Path) -> None:
-        self.path = path
-
-    def fail(self, field: str, problem: str) -> None:
-        raise ResultFileError(f"invalid result file '{self.path}': field '{field}' {problem}")
+        super().__init__(lambda field, problem: ResultFileError(
+            f"invalid result file '{path}': field '{field}' {problem}"))
 
     def get(self, mapping: Mapping[str, Any], key: str, prefix: str, kind: str,
             nullable: bool = False) -> Any:
+        """The field ``prefix + key`` of one of the JSON kinds ``int``, ``number`` (finite),
+        ``str``, ``bool``, ``object``, ``list`` (or null, if ``nullable``)."""
         field = f"{prefix}{key}"
-        if key not in mapping:
-            self.fail(field, "is missing")
-        value = mapping[key]
+        value = self.present(mapping, key, field)
         if value is None and nullable:
             return None
-        is_bool = isinstance(value, bool)
-        ok = isinstance(value, _TYPES[kind]) and (kind == "bool" or not is_bool)
-        if ok and kind == "number" and not math.isfinite(value):
-            self.fail(field, f"is {value!r}, expected a finite number")
-        if not ok:
-            expected = f"{'an' if kind[0] in 'aeiou' else 'a'} {kind}"
-            self.fail(field, f"is {value!r}, expected {expected}{' or null' if nullable else ''}")
+        expected = f"{'an' if kind[0] in 'aeiou' else 'a'} {kind}{' or null' if nullable else ''}"
+        if kind == "number":
+            self.expect(is_number(value), field, value, expected)
+            self.number(value, field)
+        else:
+            _READS[kind](self, value, field, expected=expected)
         return value
 
     def choice(self, mapping: Mapping[str, Any], key: str, prefix: str,
                choices: tuple[str, ...]) -> str:
-        value = self.get(mapping, key, prefix, "str")
-        if value not in choices:
-            self.fail(f"{prefix}{key}", f"is {value!r}, expected one of {', '.join(choices)}")
-        return value
+        return self.string(self.get(mapping, key, prefix, "str"), f"{prefix}{key}", choices)
 
     def numbers(self, values: list[Any], field: str) -> None:
         for k, value in enumerate(values):
-            if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(
-                value
-            ):
-                self.fail(f"{field}[{k}]", f"is {value!r}, expected a finite number")
+            self.number(value, f"{field}[{k}]")
+
+
+_READS = {"int": FieldChecker.integer, "str": FieldChecker.string,
+          "bool": FieldChecker.boolean, "object": FieldChecker.table, "list": FieldChecker.array}
+"""The check of each JSON kind of :meth:`_Checker.get` but ``number``."""
 
 
 def read_result(path: str | os.PathLike) -> dict[str, Any]:
@@ -320,17 +309,19 @@ def read_result(path: str | os.PathLike) -> dict[str, Any]:
         raise ResultFileError(f"invalid result file '{path}': expected a JSON object")
     version = check.get(document, "format_version", "", "int")
     if version != FORMAT_VERSION:
-        check.fail("format_version", f"is {version}, expected {FORMAT_VERSION} (the newest format)")
+        raise check.fail(
+            "format_version", f"is {version}, expected {FORMAT_VERSION} (the newest format)"
+        )
     config = check.get(document, "config", "", "object")
     _check_config(check, config)
     digest = check.get(document, "hash", "", "str")
     expected = config_hash(config)
     if digest != expected:
-        check.fail("hash", f"is {digest!r} but the config hashes to {expected!r}")
+        raise check.fail("hash", f"is {digest!r} but the config hashes to {expected!r}")
     if path.name != f"{digest}.json":
-        check.fail("hash", f"is {digest!r} but the file is named {path.name!r}")
+        raise check.fail("hash", f"is {digest!r} but the file is named {path.name!r}")
     if path.parent.name != config["figure"]:
-        check.fail(
+        raise check.fail(
             "config.figure", f"is {config['figure']!r} but the file is in {path.parent.name!r}"
         )
     check.get(document, "package_version", "", "str")
@@ -339,7 +330,7 @@ def read_result(path: str | os.PathLike) -> dict[str, Any]:
     check.get(document, "higher_is_better", "", "bool")
     env_steps = check.get(document, "env_steps", "", "int")
     if env_steps < 0:
-        check.fail("env_steps", f"is {env_steps}, expected an int >= 0")
+        raise check.fail("env_steps", f"is {env_steps}, expected an int >= 0")
     check.get(document, "wall_time", "", "number")
     _check_history(check, document, config)
     _check_evaluations(check, document, config)
@@ -347,7 +338,7 @@ def read_result(path: str | os.PathLike) -> dict[str, Any]:
     if expected_reward is not None:
         check.numbers(expected_reward, "expected_reward")
         if len(expected_reward) != config["iterations"]:
-            check.fail(
+            raise check.fail(
                 "expected_reward",
                 f"holds {len(expected_reward)} values, expected one per iteration "
                 f"({config['iterations']})",
@@ -357,12 +348,12 @@ def read_result(path: str | os.PathLike) -> dict[str, Any]:
         # its source is not there (a figure's folder copied on its own).
         source = check.get(document, "reused_from", "", "str")
         if not REUSED_FROM.match(source) or source == f"{path.parent.name}/{path.name}":
-            check.fail("reused_from", f"is {source!r}, expected another result file's name, "
-                       "<figure>/<hash>.json")
+            raise check.fail("reused_from", f"is {source!r}, expected another result file's "
+                             "name, <figure>/<hash>.json")
     if "policy_file" in document:
         policy = check.get(document, "policy_file", "", "str")
         if not (path.parent.parent / policy).is_file():
-            check.fail("policy_file", f"is {policy!r}, not a file in the results directory")
+            raise check.fail("policy_file", f"is {policy!r}, not a file in the results directory")
     return document
 
 
@@ -377,16 +368,18 @@ def _check_config(check: _Checker, config: dict[str, Any]) -> None:
     check.get(config, "params", prefix, "object")
     controller = check.get(config, "controller", prefix, "str", nullable=True)
     if kind == "learner" and learner is None:
-        check.fail("config.learner", "is null, expected the learner's name for a learner cell")
+        raise check.fail(
+            "config.learner", "is null, expected the learner's name for a learner cell"
+        )
     if kind == "controller" and controller is None:
-        check.fail("config.controller", "is null, expected the controller's name")
+        raise check.fail("config.controller", "is null, expected the controller's name")
     if not check.get(config, "label", prefix, "str"):
-        check.fail("config.label", "is empty, expected the row's name")
+        raise check.fail("config.label", "is empty, expected the row's name")
     check.get(config, "variant", prefix, "object")
     check.choice(config, "protocol", prefix, PROTOCOLS)
     for key in ("seed", "iterations", "n_trajectories"):
         if check.get(config, key, prefix, "int") < 0:
-            check.fail(f"config.{key}", f"is {config[key]}, expected an int >= 0")
+            raise check.fail(f"config.{key}", f"is {config[key]}, expected an int >= 0")
     check.get(config, "evaluation", prefix, "object")
     check.get(config, "demonstrations", prefix, "str", nullable=True)
 
@@ -395,13 +388,13 @@ def _check_history(check: _Checker, document: dict[str, Any], config: dict[str, 
     history = check.get(document, "history", "", "list")
     expected = config["iterations"] if config["kind"] == "learner" else 0
     if len(history) != expected:
-        check.fail("history", f"holds {len(history)} iterations, expected {expected}")
+        raise check.fail("history", f"holds {len(history)} iterations, expected {expected}")
     for k, entry in enumerate(history):
         prefix = f"history[{k}]."
         if not isinstance(entry, dict):
-            check.fail(f"history[{k}]", "is not an object")
+            raise check.fail(f"history[{k}]", "is not an object")
         if check.get(entry, "iteration", prefix, "int") != k + 1:
-            check.fail(f"{prefix}iteration", f"is {entry['iteration']}, expected {k + 1}")
+            raise check.fail(f"{prefix}iteration", f"is {entry['iteration']}, expected {k + 1}")
         check.get(entry, "env_steps", prefix, "int")
         check.get(entry, "mean_metric", prefix, "number")
 
@@ -409,19 +402,19 @@ def _check_history(check: _Checker, document: dict[str, Any], config: dict[str, 
 def _check_evaluations(check: _Checker, document: dict[str, Any], config: dict[str, Any]) -> None:
     evaluations = check.get(document, "evaluations", "", "list")
     if not evaluations:
-        check.fail("evaluations", "is empty, expected at least one evaluation")
+        raise check.fail("evaluations", "is empty, expected at least one evaluation")
     if config["kind"] != "learner" and len(evaluations) != 1:
-        check.fail(
+        raise check.fail(
             "evaluations", f"holds {len(evaluations)} entries, expected 1 for a reference row"
         )
     previous = -1
     for k, entry in enumerate(evaluations):
         prefix = f"evaluations[{k}]."
         if not isinstance(entry, dict):
-            check.fail(f"evaluations[{k}]", "is not an object")
+            raise check.fail(f"evaluations[{k}]", "is not an object")
         iteration = check.get(entry, "iteration", prefix, "int")
         if iteration <= previous:
-            check.fail(
+            raise check.fail(
                 f"{prefix}iteration", f"is {iteration}, expected iterations in increasing order"
             )
         previous = iteration
@@ -434,18 +427,20 @@ def _check_evaluations(check: _Checker, document: dict[str, Any], config: dict[s
             values = check.get(result, "per_episode", f"{prefix}{mode}.", "list")
             check.numbers(values, field)
             if not values:
-                check.fail(field, "is empty, expected the value of each evaluation episode")
+                raise check.fail(field, "is empty, expected the value of each evaluation episode")
             recomputed = math.fsum(values) / len(values)
             if not math.isclose(mean, recomputed, rel_tol=MEAN_TOLERANCE, abs_tol=MEAN_TOLERANCE):
-                check.fail(f"{prefix}{mode}.mean", f"is {mean!r} but the mean of its {len(values)} "
-                           f"per_episode values is {recomputed!r} (an edited or damaged file)")
+                raise check.fail(
+                    f"{prefix}{mode}.mean", f"is {mean!r} but the mean of its {len(values)} "
+                    f"per_episode values is {recomputed!r} (an edited or damaged file)"
+                )
             if mode == "greedy" and "tie_fraction" in result:
                 ties = check.get(result, "tie_fraction", f"{prefix}{mode}.", "number")
                 if not 0.0 <= ties <= 1.0:
-                    check.fail(f"{prefix}{mode}.tie_fraction",
-                               f"is {ties!r}, expected a fraction in [0, 1]")
+                    raise check.fail(f"{prefix}{mode}.tie_fraction",
+                                     f"is {ties!r}, expected a fraction in [0, 1]")
     if config["kind"] == "learner" and previous != config["iterations"]:
-        check.fail(
+        raise check.fail(
             "evaluations",
             f"end at iteration {previous}, expected an evaluation after the last iteration "
             f"({config['iterations']})",

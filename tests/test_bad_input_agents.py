@@ -473,7 +473,7 @@ EDITS = {
     "sarsa": [
         *COMMON_EDITS,
         ("state.alpha", REMOVE), ("state.alpha", -1.0), ("state.alpha", 2.0),
-        ("state.alpha", float("nan")), ("state.alpha", "1"),
+        ("state.alpha", float("nan")), ("state.alpha", "1"), ("state.alpha", 10**30),
         ("state.q", REMOVE), ("state.q", 3),
         ("state.q.order", REMOVE), ("state.q.order", 2), ("state.q.order", -1),
         ("state.q.low", [0.0, 0.0]), ("state.q.high", lambda h: [-2.0]),

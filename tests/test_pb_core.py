@@ -17,6 +17,7 @@ from pb_core.files import (
     write_atomically,
     write_json_atomically,
 )
+from pb_core.schema import FieldChecker, is_finite_number
 from pb_core.scoring import (
     GAME_SCORE,
     HOVERING_STEPS,
@@ -241,3 +242,63 @@ def test_an_output_path_is_checked_without_creating_anything(tmp_path):
     assert existing.read_text() == "kept"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["model.json", "read-only"]
     assert list((tmp_path / "read-only").iterdir()) == []
+
+
+class FormatError(ValueError):
+    pass
+
+
+def _checker(**words):
+    return FieldChecker(lambda field, problem: FormatError(f"invalid x.json: {field} {problem}"),
+                        **words)
+
+
+@pytest.mark.parametrize(("check", "message"), [
+    (lambda c: c.present({}, "seed"), "invalid x.json: seed is missing"),
+    (lambda c: c.present({}, "seed", "config.seed"), "invalid x.json: config.seed is missing"),
+    (lambda c: c.integer(True, "seed"), "invalid x.json: seed is True, expected an int"),
+    (lambda c: c.integer(1.0, "seed", 0), "invalid x.json: seed is 1.0, expected an int >= 0"),
+    (lambda c: c.integer(-1, "seed", 0), "invalid x.json: seed is -1, expected an int >= 0"),
+    (lambda c: c.number(float("nan"), "mean"), "invalid x.json: mean is nan, expected a finite "
+                                                "number"),
+    (lambda c: c.number(float("-inf"), "mean"), "invalid x.json: mean is -inf, expected a "
+                                                 "finite number"),
+    (lambda c: c.number(False, "mean"), "invalid x.json: mean is False, expected a finite "
+                                         "number"),
+    (lambda c: c.number("1", "mean"), "invalid x.json: mean is '1', expected a finite number"),
+    (lambda c: c.string(1, "label"), "invalid x.json: label is 1, expected a string"),
+    (lambda c: c.string("", "label", non_empty=True), "invalid x.json: label is '', expected a "
+                                                      "non-empty string"),
+    (lambda c: c.string("fig9", "figure", ("fig1", "fig2")), "invalid x.json: figure is 'fig9', "
+                                                             "expected one of fig1, fig2"),
+    (lambda c: c.boolean(1, "flag"), "invalid x.json: flag is 1, expected a bool"),
+    (lambda c: c.boolean(0, "flag", expected="true or false"), "invalid x.json: flag is 0, "
+                                                               "expected true or false"),
+    (lambda c: c.table([], "params"), "invalid x.json: params is [], expected an object"),
+    (lambda c: c.array({}, "history"), "invalid x.json: history is {}, expected a list"),
+])
+def test_the_field_checker_raises_the_formats_error_with_one_line(check, message):
+    with pytest.raises(FormatError) as caught:
+        check(_checker())
+    assert str(caught.value) == message
+
+
+def test_the_field_checker_takes_the_formats_wording_and_returns_the_value():
+    checker = _checker(wording=lambda value, expected: f"{value!r} is not {expected}",
+                       missing="missing")
+    with pytest.raises(FormatError, match=r"^invalid x\.json: seed -1 is not a non-negative int$"):
+        checker.integer(-1, "seed", 0, expected="a non-negative int")
+    with pytest.raises(FormatError, match=r"^invalid x\.json: seed missing$"):
+        checker.present({"other": 1}, "seed")
+    assert checker.integer(np.int64(3), "seed", 0) == 3
+    assert type(checker.integer(np.int64(3), "seed", 0)) is int
+    assert checker.number(np.float32(0.5), "mean") == 0.5
+    assert checker.string("fig1", "figure", ("fig1",)) == "fig1"
+    assert checker.present({"seed": None}, "seed") is None
+
+
+def test_an_int_of_any_size_is_a_finite_number_and_a_bool_is_none():
+    assert is_finite_number(10**400) and is_finite_number(np.int64(-5))
+    assert is_finite_number(1e308) and not is_finite_number(float("inf"))
+    assert not is_finite_number(True) and not is_finite_number(None)
+    assert not is_finite_number(np.float64("nan"))

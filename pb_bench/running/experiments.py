@@ -99,7 +99,7 @@ from agents.configs import available, named_params
 from pb_bench.results import FIGURES, PROFILES, PROTOCOLS
 from pb_bench.running.controllers import controllers_for
 from pb_bench.running.demonstrations import DEMONSTRATION_ENVS
-from pb_core.checks import is_int
+from pb_core.schema import FieldChecker
 from pb_envs.reference import optimal_steps
 
 SHIPPED = resources.files("pb_bench").joinpath("experiments")
@@ -156,18 +156,15 @@ def _read(experiments_dir: str | os.PathLike | None, name: str) -> tuple[str, di
         raise ExperimentError(f"invalid experiment file {where}: not TOML ({error})") from None
 
 
-class _Checker:
+class _Checker(FieldChecker):
     """Type checks of one file's values; every failure names the file and the key."""
 
     def __init__(self, where: str) -> None:
-        self.where = where
-
-    def fail(self, key: str, problem: str) -> ExperimentError:
-        return ExperimentError(f"invalid experiment file {self.where}: {key} {problem}")
+        super().__init__(lambda key, problem: ExperimentError(
+            f"invalid experiment file {where}: {key} {problem}"))
 
     def keys(self, table: Any, key: str, required: Sequence[str], optional: Sequence[str] = ()):
-        if not isinstance(table, dict):
-            raise self.fail(key or "the file", f"is {table!r}, expected a table")
+        self.table(table, key or "the file", expected="a table")
         allowed = (*required, *optional)
         for name in table:
             if name not in allowed:
@@ -175,34 +172,19 @@ class _Checker:
                     _join(key, name), f"is an unknown key, expected one of {', '.join(allowed)}"
                 )
         for name in required:
-            if name not in table:
-                raise self.fail(_join(key, name), "is missing")
+            self.present(table, name, _join(key, name))
         return table
 
-    def string(self, value: Any, key: str, choices: Sequence[str] | None = None) -> str:
-        if not isinstance(value, str) or not value:
-            raise self.fail(key, f"is {value!r}, expected a non-empty string")
-        if choices is not None and value not in choices:
-            raise self.fail(key, f"is {value!r}, expected one of {', '.join(choices)}")
-        return value
-
-    def count(self, value: Any, key: str, minimum: int = 1) -> int:
-        if not is_int(value) or value < minimum:
-            raise self.fail(key, f"is {value!r}, expected an int >= {minimum}")
-        return int(value)
-
-    def boolean(self, value: Any, key: str) -> bool:
-        if not isinstance(value, bool):
-            raise self.fail(key, f"is {value!r}, expected true or false")
-        return value
+    def name(self, value: Any, key: str, choices: Sequence[str] | None = None) -> str:
+        """A non-empty string (one of ``choices``)."""
+        return self.string(value, key, choices, non_empty=True)
 
     def envs(self, value: Any, key: str, allowed: Sequence[str]) -> list[str]:
-        if not isinstance(value, list) or not value:
-            raise self.fail(key, f"is {value!r}, expected a non-empty list of env ids")
+        self.expect(isinstance(value, list) and bool(value), key, value,
+                    "a non-empty list of env ids")
         for k, env_id in enumerate(value):
-            self.string(env_id, f"{key}[{k}]", allowed)
-        if len(set(value)) != len(value):
-            raise self.fail(key, f"is {value!r}, expected each env once")
+            self.name(env_id, f"{key}[{k}]", allowed)
+        self.expect(len(set(value)) == len(value), key, value, "each env once")
         return list(value)
 
 
@@ -230,7 +212,7 @@ def leaderboard_settings(experiments_dir: str | os.PathLike | None = None) -> di
     check = _Checker(where)
     check.keys(document, "", ("evaluation", "profiles"), ("envs",))
     check.keys(document["evaluation"], "evaluation", ("seed",))
-    seed = check.count(document["evaluation"]["seed"], "evaluation.seed", minimum=0)
+    seed = check.integer(document["evaluation"]["seed"], "evaluation.seed", minimum=0)
     check.keys(document["profiles"], "profiles", PROFILES)
     evaluation = {}
     for profile in PROFILES:
@@ -240,7 +222,7 @@ def leaderboard_settings(experiments_dir: str | os.PathLike | None = None) -> di
             document["profiles"][profile]["evaluation"], f"{key}.evaluation", ("every", "episodes")
         )
         evaluation[profile] = {
-            name: check.count(table[name], f"{key}.evaluation.{name}") for name in table
+            name: check.integer(table[name], f"{key}.evaluation.{name}", 1) for name in table
         }
     envs = check.keys(document.get("envs", {}), "envs", (), pb_envs.ENV_IDS)
     for env_id, kwargs in envs.items():
@@ -294,8 +276,10 @@ def figure_cells(
         document, "", ("title", "profiles"),
         ("expected_reward", "save_policies", "learners", "controllers", "optimum"),
     )
-    check.string(document["title"], "title")
-    expected_reward = check.boolean(document.get("expected_reward", False), "expected_reward")
+    check.name(document["title"], "title")
+    expected_reward = check.boolean(
+        document.get("expected_reward", False), "expected_reward", expected="true or false"
+    )
     keep = _policies_kept(check, document.get("save_policies"))
     budget = _profile(check, document["profiles"], profile, settings)
 
@@ -321,10 +305,10 @@ def figure_cells(
     for k, row in enumerate(rows):
         key = f"controllers[{k}]"
         check.keys(row, key, ("label", "controller", "envs"))
-        label = check.string(row["label"], f"{key}.label")
+        label = check.name(row["label"], f"{key}.label")
         for env_id in check.envs(row["envs"], f"{key}.envs", pb_envs.ENV_IDS):
             fitting = sorted(controllers_for(env_id))
-            name = check.string(row["controller"], f"{key}.controller")
+            name = check.name(row["controller"], f"{key}.controller")
             if name not in fitting:
                 raise check.fail(
                     f"{key}.controller",
@@ -335,7 +319,7 @@ def figure_cells(
     if "optimum" in document:
         key = "optimum"
         row = check.keys(document[key], key, ("label", "envs"))
-        label = check.string(row["label"], f"{key}.label")
+        label = check.name(row["label"], f"{key}.label")
         for env_id in check.envs(row["envs"], f"{key}.envs", pb_envs.CLASSIC_ENV_IDS):
             reference = optimal_steps(env_id)
             cells.append({
@@ -359,7 +343,7 @@ def _policies_kept(check: _Checker, table: Any) -> Any:
     if seeds is not None and (not isinstance(seeds, list) or not seeds):
         raise check.fail("save_policies.seeds", f"is {seeds!r}, expected a non-empty list of seeds")
     for k, seed in enumerate(seeds or []):
-        check.count(seed, f"save_policies.seeds[{k}]", minimum=0)
+        check.integer(seed, f"save_policies.seeds[{k}]", minimum=0)
     envs = table.get("envs")
     if envs is not None:
         check.envs(envs, "save_policies.envs", pb_envs.ENV_IDS)
@@ -385,11 +369,11 @@ def _profile(
     overrides = check.keys(table.get("evaluation", {}), f"{key}.evaluation", (),
                            ("every", "episodes"))
     for name, value in overrides.items():
-        evaluation[name] = check.count(value, f"{key}.evaluation.{name}")
+        evaluation[name] = check.integer(value, f"{key}.evaluation.{name}", 1)
     return {
-        "seeds": check.count(table["seeds"], f"{key}.seeds"),
-        "iterations": check.count(table["iterations"], f"{key}.iterations"),
-        "n_trajectories": check.count(table["n_trajectories"], f"{key}.n_trajectories"),
+        "seeds": check.integer(table["seeds"], f"{key}.seeds", 1),
+        "iterations": check.integer(table["iterations"], f"{key}.iterations", 1),
+        "n_trajectories": check.integer(table["n_trajectories"], f"{key}.n_trajectories", 1),
         "evaluation": {**evaluation, "seed": settings["evaluation_seed"]},
     }
 
@@ -425,20 +409,20 @@ def _learner_cells(check: _Checker, key: str, row: Any, budget: dict[str, Any], 
         row, key, ("label", "learner", "envs"),
         ("config", "params", "protocol", "grid", "variants", "demonstrations"),
     )
-    label = check.string(row["label"], f"{key}.label")
-    name = check.string(row["learner"], f"{key}.learner", sorted(agents.LEARNERS))
+    label = check.name(row["label"], f"{key}.label")
+    name = check.name(row["learner"], f"{key}.learner", sorted(agents.LEARNERS))
     accepted = set(inspect.signature(agents.LEARNERS[name]).parameters)
     config = row.get("config")
     if config is not None:
-        check.string(config, f"{key}.config", available(name) or ("(none: it has no named "
+        check.name(config, f"{key}.config", available(name) or ("(none: it has no named "
                                                                   "configurations)",))
     params = row.get("params", {})
     if not isinstance(params, dict):
         raise check.fail(f"{key}.params", f"is {params!r}, expected a table")
-    protocol = check.string(row.get("protocol", "paper"), f"{key}.protocol", PROTOCOLS)
+    protocol = check.name(row.get("protocol", "paper"), f"{key}.protocol", PROTOCOLS)
     demonstrations = row.get("demonstrations")
     if demonstrations is not None:
-        check.string(demonstrations, f"{key}.demonstrations", tuple(DEMONSTRATION_ENVS))
+        check.name(demonstrations, f"{key}.demonstrations", tuple(DEMONSTRATION_ENVS))
         if "demonstrations" not in accepted:
             raise check.fail(f"{key}.demonstrations", f"is given, but {name} takes none")
     points = _grid_points(check, key, row)
