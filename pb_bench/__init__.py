@@ -14,7 +14,8 @@ By stage:
 
 Layering: the commands import both stages; reporting reads what running wrote, through
 :mod:`pb_bench.results`, and takes from running only what a report must agree with (a
-profile's cells, the evaluation's tie generator); running imports no reporting, so the
-runner and its workers load neither pandas nor matplotlib. ``pb_bench`` composes
-``pb_envs``, ``agents`` and ``demos``; none of them imports it.
+profile's cells, the evaluation's tie generator); running imports no reporting, so no
+code of the runner needs pandas or matplotlib (its processes still load pandas through
+LightGBM, which imports it when it is installed). ``pb_bench`` composes ``pb_envs``,
+``agents`` and ``demos``; none of them imports it.
 """

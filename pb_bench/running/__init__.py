@@ -11,5 +11,6 @@
   :mod:`~pb_bench.running.expected_reward`: the reference controllers, the named
   demonstrations and Figure 5's normalised expected reward.
 
-The result files' format is :mod:`pb_bench.results`'s. Nothing here imports pandas.
+The result files' format is :mod:`pb_bench.results`'s. Nothing here imports pandas or
+:mod:`pb_bench.reporting` (``tests/test_bench_seams.py``).
 """
