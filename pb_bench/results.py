@@ -12,10 +12,10 @@ leaderboard, a JSON object::
      "wall_time": ..., "policy_file": "<figure>/<hash>.policy.json" (optional),
      "reused_from": "<figure>/<hash>.json" (optional)}
 
-``config`` holds figure (one of :data:`FIGURES`), env_id, env_kwargs, kind (one of
-:data:`KINDS`), learner, config, params, controller, label, variant (the grid
-coordinates of Figures 1-3), protocol (one of :data:`PROTOCOLS`), seed, iterations,
-n_trajectories, evaluation and demonstrations (:data:`pb_bench.running.experiments.CELL_KEYS`);
+``config`` holds (:data:`CELL_KEYS`) figure (one of :data:`FIGURES`), env_id,
+env_kwargs, kind (one of :data:`KINDS`), learner, config, params, controller, label,
+variant (the grid coordinates of Figures 1-3), protocol (one of :data:`PROTOCOLS`), seed,
+iterations, n_trajectories, evaluation and demonstrations;
 ``policy_file`` names where the runner saved the cell's final learner, relative to the
 results directory, and must be a file there; ``reused_from`` names the result of the
 same run in another figure that the runner copied the numbers from
@@ -84,6 +84,13 @@ PROTOCOLS: tuple[str, ...] = ("paper", "authors")
 fixed start (:mod:`pb_bench.running.envs`)."""
 KINDS: tuple[str, ...] = ("learner", "controller", "optimum")
 """What a cell runs (``config.kind``)."""
+CELL_KEYS: tuple[str, ...] = (
+    "figure", "env_id", "env_kwargs", "kind", "learner", "config", "params", "controller",
+    "label", "variant", "protocol", "seed", "iterations", "n_trajectories", "evaluation",
+    "demonstrations",
+)
+"""The keys of a cell's config, in the order the runner writes them
+(:mod:`pb_bench.running.experiments` builds the configs)."""
 _HASH_FILE = r"[0-9a-f]{16}\.json"
 RESULT_NAME = re.compile(rf"^{_HASH_FILE}$")
 """The name of a result file, ``<hash>.json``."""
@@ -101,6 +108,7 @@ DEFAULT_RESULTS_DIR = DEFAULT_OUT / "results"
 """The committed leaderboard's result files, the paper profile's."""
 
 __all__ = [
+    "CELL_KEYS",
     "DEFAULT_OUT",
     "DEFAULT_RESULTS_DIR",
     "FIGURES",

@@ -10,8 +10,8 @@ from leaderboard_helpers import copy_experiments, edit
 
 import agents
 import pb_envs
-from pb_bench.results import FIGURES, config_hash
-from pb_bench.running.experiments import CELL_KEYS, ExperimentError, expand, figure_cells
+from pb_bench.results import CELL_KEYS, FIGURES, config_hash
+from pb_bench.running.experiments import ExperimentError, expand, figure_cells
 
 CLASSIC = ("CorridorWorld-PB-v0", "MountainCar-PB-v0", "Acrobot-PB-v0")
 

@@ -2,9 +2,9 @@
 
 A **cell** is one run of the leaderboard: a learner trained with one seed, a reference
 controller, or the computed optimum, on one env, under one protocol. Its **config** (a
-dict of JSON values, :data:`CELL_KEYS`) holds everything that determines its numbers,
-so its hash names its result file (:mod:`pb_bench.results`): a changed config is a new
-cell, computed afresh.
+dict of JSON values, :data:`pb_bench.results.CELL_KEYS`) holds everything that determines
+its numbers, so its hash names its result file (:mod:`pb_bench.results`): a changed
+config is a new cell, computed afresh.
 
 The files ship as package data (``pb_bench/experiments/*.toml``, :data:`SHIPPED`), or
 live in any directory given as ``experiments_dir`` (``pb-bench leaderboard --experiments
@@ -105,22 +105,15 @@ from pb_envs.reference import optimal_steps
 SHIPPED = resources.files("pb_bench").joinpath("experiments")
 """The shipped experiment files' folder, ``pb_bench/experiments`` (package data, no code)."""
 
-CELL_KEYS: tuple[str, ...] = (
-    "figure", "env_id", "env_kwargs", "kind", "learner", "config", "params", "controller",
-    "label", "variant", "protocol", "seed", "iterations", "n_trajectories", "evaluation",
-    "demonstrations",
-)
-"""The keys of a cell's config (the result file format, :mod:`pb_bench.results`)."""
-
-
 class ExperimentError(ValueError):
     """A bad experiment file: one line naming the file, the key and what was expected."""
 
 
 @dataclass(frozen=True, eq=False)
 class Cell:
-    """One cell: its ``config`` (:data:`CELL_KEYS`) and what its figure asks to keep
-    besides the numbers (its file's ``expected_reward`` and ``save_policies``)."""
+    """One cell: its ``config`` (:data:`~pb_bench.results.CELL_KEYS`) and what its figure
+    asks to keep besides the numbers (its file's ``expected_reward`` and
+    ``save_policies``)."""
 
     config: dict[str, Any]
     expected_reward: bool = False
