@@ -54,7 +54,7 @@ def make_vector_env(
     """The env a learner or the bench runs on: a registered id becomes a vector env of
     ``num_envs`` rows, its envs built with the constructor keywords ``env_kwargs`` (e.g.
     Ms. Pac-Man's ``decision="junction"``). The one vector-env factory of the project:
-    the bench's training and evaluation envs (:mod:`pb_bench.envs`) are built here too.
+    the bench's training and evaluation envs (:mod:`pb_bench.running.envs`) are built here too.
 
     ``"module:id"`` (Gymnasium's form, e.g. ``"pb_envs:CorridorWorld-PB-v0"``) imports the
     module first, which registers its ids.

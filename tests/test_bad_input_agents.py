@@ -17,7 +17,7 @@ from gymnasium.vector import AutoresetMode
 import agents
 import pb_envs  # noqa: F401  (registers the env ids)
 from agents.episodes import make_vector_env, run_episodes
-from pb_bench.cli import main as pb_bench
+from pb_bench.commands.cli import main as pb_bench
 from pb_core.scoring import RETURN
 from pb_core.trajectory import Trajectory
 
@@ -457,7 +457,7 @@ EDITS = {
     "sarsa": [
         *COMMON_EDITS,
         ("state.alpha", REMOVE), ("state.alpha", -1.0), ("state.alpha", 2.0),
-        ("state.alpha", float("nan")), ("state.alpha", "1"),
+        ("state.alpha", float("nan")), ("state.alpha", "1"), ("state.alpha", 10**30),
         ("state.q", REMOVE), ("state.q", 3),
         ("state.q.order", REMOVE), ("state.q.order", 2), ("state.q.order", -1),
         ("state.q.low", [0.0, 0.0]), ("state.q.high", lambda h: [-2.0]),

@@ -136,7 +136,7 @@ def test_the_factory_passes_the_env_keywords_and_the_bench_builds_its_envs_with_
     """make_vector_env builds the env with its constructor keywords, DISABLED, and the
     bench's training and evaluation envs are the same factory's (the same start states
     for the same seed)."""
-    from pb_bench.envs import evaluation_env, training_env
+    from pb_bench.running.envs import evaluation_env, training_env
 
     corridor = make_vector_env("CorridorWorld-PB-v0", 4, fixed_start=True)
     assert corridor.metadata["autoreset_mode"] == AutoresetMode.DISABLED

@@ -17,7 +17,7 @@ import agents
 import pb_envs
 from agents.policy import Policy
 from agents.trees.potential import TreePotential, VectorTreePotential
-from pb_bench.evaluation import evaluate, learner_policy
+from pb_bench.running.evaluation import evaluate, learner_policy
 
 CORRIDOR, HELICOPTER = "CorridorWorld-PB-v0", pb_envs.HELICOPTER_ID
 RESULTS = Path(__file__).resolve().parent.parent / "leaderboard" / "results"

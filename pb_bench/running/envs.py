@@ -21,9 +21,8 @@ from typing import Any
 import gymnasium as gym
 
 from agents.episodes import make_vector_env
+from pb_bench.results import PROTOCOLS
 from pb_core.checks import check_choice
-
-PROTOCOLS = ("paper", "authors")
 
 
 def training_env(
