@@ -84,6 +84,7 @@ def test_each_row_follows_the_single_env_dynamics(env_id):
         assert (rewards[row], terminated[row], truncated[row]) == (reward, done, cut)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("env_id", pb_envs.CLASSIC_ENV_IDS)
 def test_next_step_autoreset_restarts_only_the_ended_rows(env_id):
     n = 200

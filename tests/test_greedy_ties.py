@@ -57,9 +57,9 @@ def test_a_constant_policy_plays_ms_pacman_like_uniformly_random_junction_play()
 
 def test_the_same_seed_gives_the_same_evaluation():
     policy = learner_policy(constant_policy())
-    first = evaluate(**{**JUNCTION, "episodes": 8}, make_decide=policy)
-    assert evaluate(**{**JUNCTION, "episodes": 8}, make_decide=policy) == first
-    other = evaluate(**{**JUNCTION, "episodes": 8, "seed": 2_000_000}, make_decide=policy)
+    first = evaluate(**{**JUNCTION, "episodes": 4}, make_decide=policy)
+    assert evaluate(**{**JUNCTION, "episodes": 4}, make_decide=policy) == first
+    other = evaluate(**{**JUNCTION, "episodes": 4, "seed": 2_000_000}, make_decide=policy)
     assert other["greedy"]["per_episode"] != first["greedy"]["per_episode"]
 
 

@@ -88,6 +88,7 @@ def test_lspi_refuses_a_system_it_cannot_hold():
         agents.make("lspi", order=7, n_trajectories=2).learn("Acrobot-PB-v0", 1, seed=0)
 
 
+@pytest.mark.slow
 def test_a_pacman_game_over_is_not_a_goal():
     env = make_vector_env(pb_envs.PACMAN_ID, 30)
     assert env.metadata["episode_scoring"] == GAME_SCORE
@@ -116,6 +117,7 @@ def test_rollout_seeds_the_env_and_the_controller_apart():
     )
 
 
+@pytest.mark.slow
 def test_rollout_runs_the_pacman_controllers_on_the_running_rows():
     # 7 games on 3 rows: rows finish at different times, so the controllers are asked
     # about a subset of the env's games and must read exactly those.

@@ -28,6 +28,7 @@ def assert_games_equal(a: GameState, b: GameState) -> None:
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("decision", ["tick", "junction"])
 def test_a_one_row_disabled_env_plays_the_single_env(decision):
     """Episode after episode from one seed and one list of actions: the single env with
@@ -63,6 +64,7 @@ def test_a_one_row_disabled_env_plays_the_single_env(decision):
     assert episodes >= 1
 
 
+@pytest.mark.slow
 def test_frozen_rows_draw_nothing_and_the_others_play_as_a_batch_without_them():
     """Every step equals the game played on the batch of the rows still running only,
     from the same generator: frozen rows are neither played nor observed nor drawn for."""

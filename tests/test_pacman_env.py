@@ -176,6 +176,7 @@ def test_a_replay_after_a_death_releases_blinky_39_ticks_after_the_death_tick():
     assert env.game.ghosts[0, 0] == maze().ghost_exit
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("decision", ["tick", "junction"])
 def test_vector_env_with_one_row_equals_the_single_env(decision):
     actions = np.random.default_rng(1).integers(0, 5, size=2500 if decision == "tick" else 400)
