@@ -205,6 +205,30 @@ def test_c6_and_c5_fail_when_nppg_learns_as_well(tmp_path):
     assert verdicts[("C5", "paper")] == "does not hold"
 
 
+def test_c2s_evidence_says_ahead_of_behind_and_level_with(tmp_path):
+    cells = []
+    for cell in fx.fixture_cells(seeds=3, iterations=4):
+        config = cell["config"]
+        if config["figure"] != "fig4":
+            continue
+        if (config["learner"], config["protocol"]) == ("policyboost", "paper"):
+            if config["env_id"] == fx.CORRIDOR:  # above both baselines' [24, 27]: behind
+                cell = fx.document(config, 40.0 + config["seed"])
+            if config["env_id"] == fx.ACROBOT:  # inside REINFORCE's [200, 300]: level
+                cell = fx.document(config, 200.0 + 10 * config["seed"])
+        cells.append(cell)
+    _write(tmp_path, cells)
+    results = load_results(tmp_path)
+    rows = row_table(results, resamples=200)
+    evidence = next(v.evidence for v in evaluate_claims(rows, results, 200)
+                    if (v.claim, v.protocol) == ("C2", "paper"))
+    assert "CorridorWorld-PB-v0: 41.0 [40.0, 42.0], behind NPPG (tuned) 25.0" in evidence
+    assert ", behind REINFORCE 26.0" in evidence
+    assert "ahead of NPPG (tuned) 500" in evidence
+    assert "level with REINFORCE 250 [200, 300]" in evidence
+    assert "behind of" not in evidence and "level of" not in evidence
+
+
 def _train(env_id: str, path: Path) -> agents.Learner:
     learner = agents.make("policyboost", n_trajectories=6)
     learner.learn(f"pb_envs:{env_id}", iterations=2, seed=0)

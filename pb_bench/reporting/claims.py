@@ -232,6 +232,10 @@ def _c1(ctx: _Context) -> tuple[bool, str]:
     return ok, "; ".join(parts) + f" ({_budget(found[0][1])})"
 
 
+C2_PHRASES = {"ahead": "ahead of", "behind": "behind", "level": "level with"}
+"""How C2's evidence names each outcome before the baseline it is measured against."""
+
+
 def _c2(ctx: _Context) -> tuple[bool, str]:
     found = [(env, ctx.policyboost("fig4", env), ctx.nppg("fig4", env),
               ctx.find("fig4", env, "reinforce", what="REINFORCE")) for env in CLASSIC]
@@ -248,7 +252,7 @@ def _c2(ctx: _Context) -> tuple[bool, str]:
             else:
                 outcome = "level"
             ok &= outcome != "behind" if env == CLASSIC[0] else outcome == "ahead"
-            outcomes.append(f"{outcome} of {baseline['label']} {_interval(baseline)}")
+            outcomes.append(f"{C2_PHRASES[outcome]} {baseline['label']} {_interval(baseline)}")
         parts.append(f"{env}: {_interval(learner)}, " + ", ".join(outcomes))
     return ok, "; ".join(parts)
 
