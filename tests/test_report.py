@@ -543,3 +543,18 @@ def test_greedy_ties_are_shown_and_cells_before_the_tie_rule_are_named(tmp_path)
     assert "**Greedy ties.**" not in text
     assert _table_line(text[text.index("`Acrobot-PB-v0`", text.index("## Figure 4")):],
                        "NPPG (tuned)")[4] == "15.0%"
+
+
+def test_the_smoke_report_opens_by_saying_its_verdicts_mean_nothing(tmp_path):
+    _write(tmp_path, [c for c in fx.fixture_cells(seeds=1, iterations=2)
+                      if c["config"]["figure"] == "fig4"])
+    results = load_results(tmp_path)
+    rows = row_table(results, resamples=200)
+    verdicts = evaluate_claims(rows, results, 200)
+    smoke = leaderboard_markdown(results, rows, verdicts, "results", False, 200, profile="smoke")
+    heading, first, *_ = smoke.split("\n\n")
+    assert heading == "# PolicyBoost Bench leaderboard"
+    assert first.startswith("**A smoke run: its verdicts mean nothing.**")
+    assert "1 seed × 2 iterations" in first
+    paper = leaderboard_markdown(results, rows, verdicts, "results", False, 200, profile="paper")
+    assert "smoke" not in paper
