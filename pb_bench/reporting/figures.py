@@ -7,9 +7,14 @@ greedy evaluation curve (the held-out starts, whose last point is the headline s
 Each learner row is its mean over seeds with the 95% bootstrap band of
 :func:`pb_bench.reporting.aggregate.curve_band`; the reference rows (controllers, the optimum) are
 horizontal lines at their mean score. Steps to goal (20 to 2000) and hovering steps (1 to
-6000) are drawn on a log axis. A learner keeps its colour in every figure (by learner,
-configuration and demonstrations); Figures 1-3 colour the grid values in their order; a
-dashed curve is the authors' protocol.
+6000) are drawn on a log axis spanning the panel's curves and lines, capped at the env's
+horizon (its registration's ``max_episode_steps``), with labelled ticks of the 1-2-5 and
+1…9 sequences spread over it (:func:`log_axis_ticks`); the iterations' ticks are integers,
+and every value label says which way is better (the env's scoring). A learner keeps its
+colour and marker in every figure (by learner, configuration and demonstrations; the
+colour-blind-safe colours of seaborn's ``colorblind`` palette and Paul Tol's), each
+reference line its own colour and dash pattern; Figures 1-3 colour the grid values in
+their order; a dashed curve is the authors' protocol.
 
 The files are the same bytes for the same results: Matplotlib's Agg canvas on a
 ``Figure`` object (no pyplot state), fixed sizes, dpi and rc settings, PNG metadata
@@ -25,6 +30,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+import gymnasium
 import matplotlib as mpl
 import numpy as np
 import pandas as pd
@@ -34,7 +40,7 @@ from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
-from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+from matplotlib.ticker import FixedLocator, FuncFormatter, MaxNLocator, NullFormatter
 
 from pb_bench.reporting import optimal_policy, stats
 from pb_bench.reporting.aggregate import curve_band, env_sort_key, per_seed_curves, variant_sort_key
@@ -82,7 +88,7 @@ LEARNER_COLOURS = {
     ("policyboost", "default", False): "#0173b2",
     ("policyboost", None, False): "#0173b2",
     ("policyboost", "paper", False): "#56b4e9",
-    ("policyboost", "authors", False): "#1b2f6b",
+    ("policyboost", "authors", False): "#332288",
     ("policyboost", "default", True): "#cc78bc",
     ("policyboost", None, True): "#cc78bc",
     ("policyboost", "action_features", False): "#17becf",
@@ -97,16 +103,26 @@ LEARNER_COLOURS = {
     ("lspi", None, False): "#ca9161",
 }
 """The colour of each known learner row (learner, configuration, demonstrations)."""
+LEARNER_MARKERS = {("policyboost", "paper", False): "s", ("policyboost", "authors", False): "^"}
+"""The marker of a learner row where its colour alone is close to another's (the three
+PolicyBoost blues: the default's circle, the paper's square, the authors' triangle); every
+other row has :data:`DEFAULT_MARKER`."""
+DEFAULT_MARKER = "o"
+TRAINING_MARKERS = 10
+"""About how many markers a training curve carries (one per evaluation on the greedy one)."""
 SPARE_COLOURS = ("#fbafe4", "#949494", "#8172b3", "#64b5cd", "#937860", "#ece133", "#4c72b0")
 """Colours for other learner rows, in sorted order of their keys."""
 OPTIMUM_STYLE = ("#000000", (0, (6, 3)))
 CONTROLLER_STYLES = (
-    ("#6e6e6e", (0, (1, 1.5))), ("#4d4d4d", (0, (6, 2, 1, 2))), ("#a0a0a0", (0, (3, 2))),
-    ("#262626", (0, (10, 3))), ("#3a3a3a", (0, (5, 1.5, 1, 1.5, 1, 1.5))),
-    ("#7a7a7a", (0, (8, 2, 2, 2))),
+    ("#949494", (0, (1, 1.5))), ("#882255", (0, (6, 2, 1, 2))), ("#5a5a5a", (0, (3, 2))),
+    ("#882255", (0, (12, 3))), ("#117733", (0, (5, 1.5, 1, 1.5, 1, 1.5))),
+    ("#999933", (0, (2, 1, 2, 1, 8, 1))),
 )
 """One line per reference controller of a report (there are six: random, greedy, hover,
-nearer-exit, starter, velocity-sign), so that no two share a style."""
+nearer-exit, starter, velocity-sign, in that order), so that no two share a style, and the
+lines that share a figure (Figure 4's random, nearer-exit, velocity-sign and the optimum;
+Figure 7's random, greedy and starter) differ in colour or dash pattern and stand out
+from the learners' colours: Paul Tol's wine, green and olive, greys, the optimum black."""
 PROTOCOL_DASHES = {"paper": "-", "authors": (0, (4, 2))}
 SEABORN_DASHES = {"paper": "", "authors": (4, 2)}
 """The same dashes in seaborn's spelling."""
@@ -167,6 +183,10 @@ class Styles:
     def colour(self, row: pd.Series) -> str:
         return self.learner[_key(row)]
 
+    @staticmethod
+    def marker(row: pd.Series) -> str:
+        return LEARNER_MARKERS.get(_key(row), DEFAULT_MARKER)
+
     def order(self, row: pd.Series) -> tuple[Any, ...]:
         """Where a learner row comes in a legend: the known learners in
         :data:`LEARNER_COLOURS` order, then the others; grid rows in grid order."""
@@ -179,11 +199,58 @@ class Styles:
         return self.controller[str(row["controller"])]
 
 
-def _log_axis(axis: Any) -> None:
+TICK_PRIORITY = (1.0, 2.0, 5.0, 3.0, 4.0, 1.5, 2.5, 6.0, 7.0, 8.0, 9.0)
+"""The mantissas of a log axis's candidate ticks, the rounder first."""
+TICKS_PER_AXIS = 9
+"""Two labelled ticks of a log axis are at least 1/``TICKS_PER_AXIS`` of its span apart
+(or :data:`TICK_GAP_DECADES`, if less)."""
+TICK_GAP_DECADES = 0.3
+"""The widest gap asked between two labelled ticks: a span of several decades keeps the
+1-2-5 sequence."""
+LOG_MARGIN = 1.06
+"""The factor a log axis leaves below and above its values."""
+
+
+def log_axis_ticks(values: Sequence[float], cap: float | None = None
+                   ) -> tuple[float, float, list[float]]:
+    """The limits and labelled ticks of a log axis over the positive ``values``: from the
+    1-2-5 tick at or below the smallest (labelled, so a label sits under every line) to
+    the largest times :data:`LOG_MARGIN`, the top capped at ``cap`` times the margin (the
+    env's horizon: nothing scores beyond it); then the ticks in the limits, taken in
+    :data:`TICK_PRIORITY` order (1, 2, 5, then 3, 4, …), each kept when it is far enough
+    from those kept (:data:`TICKS_PER_AXIS`), so that a narrow band of values gets labels
+    of its own (20, 25, 30) and a wide one the 1-2-5 sequence."""
+    low, high = float(min(values)), float(max(values))
+    if not 0 < low <= high:
+        raise ValueError(f"log axis values {low}..{high}: expected positive numbers")
+    if cap is not None:
+        high = min(high, float(cap))
+    decades = range(int(np.floor(np.log10(low))) - 1, int(np.ceil(np.log10(high))) + 1)
+    candidates = [m * 10.0 ** d for m in TICK_PRIORITY for d in decades]
+    bottom = max(c for c in candidates[:3 * len(decades)] if c <= low * (1 + 1e-9))
+    low = min(low / LOG_MARGIN, bottom)
+    high = high * LOG_MARGIN
+    gap = min(np.log10(high / low) / TICKS_PER_AXIS, TICK_GAP_DECADES)
+    ticks = [bottom]
+    for candidate in candidates:
+        if low <= candidate <= high and all(
+                abs(np.log10(candidate / tick)) >= gap * (1 - 1e-9) for tick in ticks):
+            ticks.append(candidate)
+    return low, high, sorted(ticks)
+
+
+def _log_axis(axis: Any, values: Sequence[float], cap: float | None) -> None:
+    low, high, ticks = log_axis_ticks(values, cap)
     axis.set_yscale("log")
-    axis.yaxis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    axis.set_ylim(low, high)
+    axis.yaxis.set_major_locator(FixedLocator(ticks))
     axis.yaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
     axis.yaxis.set_minor_formatter(NullFormatter())
+
+
+def horizon(env_id: str) -> int | None:
+    """The most steps an episode of ``env_id`` can take, from its registration."""
+    return gymnasium.spec(env_id).max_episode_steps
 
 
 def _panels(rows: pd.DataFrame, results: Results) -> list[str]:
@@ -199,7 +266,15 @@ def _panels(rows: pd.DataFrame, results: Results) -> list[str]:
 def learning_figure(figure_name: str, rows: pd.DataFrame, results: Results, styles: Styles,
                     path: str | os.PathLike, resamples: int = stats.DEFAULT_RESAMPLES,
                     seed: int = 0) -> None:
-    """Figure ``figure_name`` (module docstring) from its leaderboard rows."""
+    """Figure ``figure_name`` (module docstring) from its leaderboard rows, as a PNG."""
+    with mpl.rc_context(_rc()):
+        save_png(draw_learning_figure(figure_name, rows, results, styles, resamples, seed), path)
+
+
+def draw_learning_figure(figure_name: str, rows: pd.DataFrame, results: Results,
+                         styles: Styles, resamples: int = stats.DEFAULT_RESAMPLES,
+                         seed: int = 0) -> Figure:
+    """The figure :func:`learning_figure` saves."""
     envs = sorted({(env, kw) for env, kw in zip(rows["env_id"], rows["env_kwargs"], strict=True)},
                   key=lambda e: (env_sort_key(e[0]), e[1]))
     panels = _panels(rows, results)
@@ -225,12 +300,7 @@ def learning_figure(figure_name: str, rows: pd.DataFrame, results: Results, styl
                 axis.set_title(f"{name} · {PANELS[panel]}")
                 last_row = one_env or p == len(panels) - 1
                 axis.set_xlabel(_x_label(env_rows) if last_row else "")
-        seeds = sorted(set(rows.loc[rows["kind"] == "learner", "n"]))
-        seeds_text = "/".join(str(n) for n in seeds) if seeds else "0"
-        figure.suptitle(
-            f"{TITLES[figure_name]}\nlearners: mean over {seeds_text} seeds with its 95% "
-            "bootstrap band; horizontal lines: reference rows", fontsize=11.5,
-        )
+        figure.suptitle(f"{TITLES[figure_name]}\n{caption(rows)}", fontsize=11.5)
         protocol_entries = dict(sorted(legend["protocols"].items(), reverse=True))
         entries = {**legend["learners"], **protocol_entries, **legend["references"]}
         figure.legend(
@@ -238,7 +308,18 @@ def learning_figure(figure_name: str, rows: pd.DataFrame, results: Results, styl
             title=GRID_TITLES.get(figure_name), frameon=False, fontsize=9,
             handlelength=4.0,  # long enough to tell the reference lines' dash patterns apart
         )
-        save_png(figure, path)
+    return figure
+
+
+def caption(rows: pd.DataFrame) -> str:
+    """A learning figure's second title line: what its curves and lines are."""
+    seeds = sorted(set(rows.loc[rows["kind"] == "learner", "n"]))
+    if seeds == [1]:
+        learners = "learners: one seed each, so no band"
+    else:
+        learners = (f"learners: mean over {'/'.join(str(n) for n in seeds) or 0} seeds with "
+                    "its 95% bootstrap band")
+    return f"{learners}; horizontal lines: reference rows"
 
 
 def _grid_hues(rows: pd.DataFrame) -> dict[str, str]:
@@ -275,7 +356,7 @@ def _draw_panel(axis: Any, panel: str, rows: pd.DataFrame, results: Results, sty
         "evaluation": (results.evaluations, "greedy"),
     }[panel]
     values: list[float] = []
-    bands, colours = [], {}
+    bands, colours, markers = [], {}, {}
     learners = [row for _, row in rows[rows["kind"] == "learner"].iterrows()]
     for row in sorted(learners, key=styles.order):
         if not frame["row"].eq(row["row"]).any():
@@ -286,7 +367,10 @@ def _draw_panel(axis: Any, panel: str, rows: pd.DataFrame, results: Results, sty
         bands.append(band.assign(name=name, protocol=row["protocol"]))
         axis.fill_between(band["iteration"], band["low"], band["high"], color=colours[name],
                           alpha=0.18, linewidth=0)
-        legend["learners"].setdefault(name, Line2D([], [], color=colours[name], linewidth=1.6))
+        marker = styles.marker(row)
+        markers[name] = marker
+        legend["learners"].setdefault(name, Line2D([], [], color=colours[name], linewidth=1.6,
+                                                   marker=marker, markersize=4.5))
         if protocols:
             legend["protocols"].setdefault(
                 f"{row['protocol']} protocol",
@@ -297,8 +381,13 @@ def _draw_panel(axis: Any, panel: str, rows: pd.DataFrame, results: Results, sty
         sns.lineplot(data=pd.concat(bands, ignore_index=True), x="iteration", y="mean",
                      hue="name", hue_order=list(colours), palette=colours, style="protocol",
                      dashes=SEABORN_DASHES, ax=axis, linewidth=1.6, estimator=None,
-                     errorbar=None, legend=False, marker="o" if panel == "evaluation" else None,
-                     markersize=3.5, markeredgewidth=0)
+                     errorbar=None, legend=False)
+        for band in bands:
+            name = band["name"].iat[0]
+            every = 1 if panel == "evaluation" else max(1, len(band) // TRAINING_MARKERS)
+            axis.plot(band["iteration"], band["mean"], linestyle="none", marker=markers[name],
+                      markevery=every, color=colours[name], markersize=4.0,
+                      markeredgewidth=0)
     if panel != "expected_reward":
         for _, row in rows[rows["kind"] != "learner"].iterrows():
             colour, dashes = styles.reference(row)
@@ -308,13 +397,16 @@ def _draw_panel(axis: Any, panel: str, rows: pd.DataFrame, results: Results, sty
                 name, Line2D([], [], color=colour, linestyle=dashes, linewidth=1.5))
             values.append(row["mean"])
     metric = rows["metric"].iat[0]
+    axis.xaxis.set_major_locator(MaxNLocator(integer=True, min_n_ticks=1))
     if panel == "expected_reward":
-        axis.set_ylabel("Σ R(τ)p(τ) / Σ p(τ)  (R: T-step average reward)")
+        axis.set_ylabel("Σ R(τ)p(τ) / Σ p(τ), higher is better\n(R: T-step average reward)")
     else:
-        axis.set_ylabel(METRIC_NAMES.get(metric, metric.replace("_", " ")))
+        name = METRIC_NAMES.get(metric, metric.replace("_", " "))
+        better = "higher" if rows["higher_is_better"].iat[0] else "lower"
         if metric in LOG_METRICS and values and min(values) > 0:
-            _log_axis(axis)
-            axis.set_ylabel(axis.get_ylabel() + " (log scale)")
+            _log_axis(axis, values, horizon(rows["env_id"].iat[0]))
+            name += ", log scale"
+        axis.set_ylabel(f"{name} ({better} is better)")
     axis.margins(x=0.02)
 
 
