@@ -397,7 +397,7 @@ def _draw_panel(axis: Any, panel: str, rows: pd.DataFrame, results: Results, sty
                 name, Line2D([], [], color=colour, linestyle=dashes, linewidth=1.5))
             values.append(row["mean"])
     metric = rows["metric"].iat[0]
-    axis.xaxis.set_major_locator(MaxNLocator(integer=True, min_n_ticks=1))
+    axis.xaxis.set_major_locator(MaxNLocator(integer=True, steps=[1, 2, 5, 10], min_n_ticks=1))
     if panel == "expected_reward":
         axis.set_ylabel("Σ R(τ)p(τ) / Σ p(τ), higher is better\n(R: T-step average reward)")
     else:
