@@ -12,7 +12,7 @@ leaderboard, a JSON object::
      "wall_time": ..., "policy_file": "<figure>/<hash>.policy.json" (optional),
      "reused_from": "<figure>/<hash>.json" (optional)}
 
-``config`` holds (:data:`CELL_KEYS`) figure (one of :data:`FIGURES`), env_id,
+``config`` holds (:data:`CELL_KEYS`) figure (a :data:`FIGURE_NAME`), env_id,
 env_kwargs, kind (one of :data:`KINDS`), learner, config, params, controller, label,
 variant (the grid coordinates of Figures 1-3), protocol (one of :data:`PROTOCOLS`), seed,
 iterations, n_trajectories, evaluation and demonstrations;
@@ -77,8 +77,11 @@ if TYPE_CHECKING:  # named in annotations only: the runner's code is no part of 
 
 FORMAT_VERSION = 1
 FIGURES: tuple[str, ...] = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "fig7")
-"""The figures of the paper: a result's ``config.figure``, its folder, and the experiment
-file ``pb_bench/experiments/<figure>.toml`` its cells come from."""
+"""The figures of the paper: the shipped experiment files ``pb_bench/experiments/<figure>.toml``.
+A user's directory of experiments holds figures of other names too (:data:`FIGURE_NAME`)."""
+FIGURE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]*$")
+"""A figure's name: a result's ``config.figure``, its folder, and the experiment file
+``<figure>.toml`` its cells come from (letters, digits, ``_`` and ``-``, not first)."""
 PROFILES: tuple[str, ...] = ("smoke", "paper")
 """The budgets every experiment file defines (:mod:`pb_bench.running.experiments`); each
 profile's results have their own directory (:func:`profile_dirs`)."""
@@ -97,7 +100,7 @@ CELL_KEYS: tuple[str, ...] = (
 _HASH_FILE = r"[0-9a-f]{16}\.json"
 RESULT_NAME = re.compile(rf"^{_HASH_FILE}$")
 """The name of a result file, ``<hash>.json``."""
-REUSED_FROM = re.compile(rf"^(?:{'|'.join(FIGURES)})/{_HASH_FILE}$")
+REUSED_FROM = re.compile(rf"^{FIGURE_NAME.pattern[1:-1]}/{_HASH_FILE}$")
 """``reused_from``: the result file a copied result came from, ``<figure>/<hash>.json``
 (:mod:`pb_bench.running.reuse`)."""
 TEMPORARY_NAME = re.compile(r"^\..+\.tmp$")
@@ -115,6 +118,7 @@ __all__ = [
     "DEFAULT_OUT",
     "DEFAULT_RESULTS_DIR",
     "FIGURES",
+    "FIGURE_NAME",
     "FORMAT_VERSION",
     "KINDS",
     "PROFILES",
@@ -370,7 +374,10 @@ def read_result(path: str | os.PathLike) -> dict[str, Any]:
 
 def _check_config(check: _Checker, config: dict[str, Any]) -> None:
     prefix = "config."
-    check.choice(config, "figure", prefix, FIGURES)
+    figure = check.get(config, "figure", prefix, "str")
+    if not FIGURE_NAME.match(figure):
+        raise check.fail("config.figure", f"is {figure!r}, expected a figure's name (letters, "
+                         "digits, _ and -)")
     check.get(config, "env_id", prefix, "str")
     check.get(config, "env_kwargs", prefix, "object")
     kind = check.choice(config, "kind", prefix, KINDS)

@@ -201,6 +201,8 @@ def test_unknown_figures_profiles_and_directories(tmp_path):
     with pytest.raises(ExperimentError, match="not a directory"):
         expand("smoke", experiments_dir=tmp_path / "missing")
     folder = copy_experiments(tmp_path)
-    (folder / "fig6.toml").unlink()
-    with pytest.raises(ExperimentError, match=r"fig6.toml: not readable"):
-        expand("smoke", experiments_dir=folder)
+    (folder / "fig6.toml").unlink()  # a directory holds the figures it holds
+    assert {c.config["figure"] for c in expand("smoke", experiments_dir=folder)} == set(
+        FIGURES) - {"fig6"}
+    with pytest.raises(ValueError, match=r"unknown figure 'fig6': expected one of fig1, .*fig7"):
+        expand("smoke", only=["fig6"], experiments_dir=folder)

@@ -385,10 +385,8 @@ def test_bad_command_arguments_are_one_clear_line(capsys, args, expected):
 
 @pytest.mark.integration
 def test_unknown_figure_and_files_that_are_no_learner(smoke, capsys):
-    with pytest.raises(SystemExit) as exit_:
-        main(["leaderboard", "--profile", "smoke", "--only", "fig8"])
-    assert exit_.value.code == 2
-    assert "invalid choice: 'fig8'" in capsys.readouterr().err
+    assert main(["leaderboard", "--profile", "smoke", "--only", "fig8"]) == 2
+    assert "unknown figure 'fig8': expected one of fig1" in capsys.readouterr().err
     fig4 = expand("smoke", ["fig4"])
     optimum = result_path(smoke[0], next(c for c in fig4 if c.config["kind"] == "optimum").config)
     corridor = next(c for c in fig4 if c.save_policy and c.config["env_id"] == CORRIDOR)

@@ -126,6 +126,7 @@ def cmd_report(args: argparse.Namespace) -> int:
         readme = Path("README.md") if args.profile == "paper" and args.out is None else None
         written = write_report(
             results_dir, args.out or out_dir, profile=None if args.every_file else args.profile,
+            experiments_dir=args.experiments,
             readme=readme if readme is not None and readme.is_file() else None,
             progress=lambda line: print(f"pb-bench report: {line}", file=sys.stderr, flush=True),
         )
@@ -226,6 +227,9 @@ def build_parser() -> argparse.ArgumentParser:
                                help="where LEADERBOARD.md and figures/ go (default: "
                                f"{DEFAULT_OUT}/ for paper, leaderboard/<profile>/); in an "
                                "existing directory only those are replaced")
+    report_parser.add_argument("--experiments", type=Path, metavar="DIR",
+                               help="the directory of your own figures the results were run "
+                               "from (pb-bench leaderboard --experiments DIR)")
     report_parser.set_defaults(run=cmd_report)
     for name, module, summary in (
         ("leaderboard", leaderboard, "run the figures' cells that have no result yet"),

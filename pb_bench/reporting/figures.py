@@ -198,8 +198,9 @@ def _panels(rows: pd.DataFrame, results: Results) -> list[str]:
 
 def learning_figure(figure_name: str, rows: pd.DataFrame, results: Results, styles: Styles,
                     path: str | os.PathLike, resamples: int = stats.DEFAULT_RESAMPLES,
-                    seed: int = 0) -> None:
-    """Figure ``figure_name`` (module docstring) from its leaderboard rows."""
+                    seed: int = 0, title: str | None = None) -> None:
+    """Figure ``figure_name`` (module docstring) from its leaderboard rows, titled ``title``
+    (default: the paper's figure's, :data:`TITLES`)."""
     envs = sorted({(env, kw) for env, kw in zip(rows["env_id"], rows["env_kwargs"], strict=True)},
                   key=lambda e: (env_sort_key(e[0]), e[1]))
     panels = _panels(rows, results)
@@ -228,7 +229,7 @@ def learning_figure(figure_name: str, rows: pd.DataFrame, results: Results, styl
         seeds = sorted(set(rows.loc[rows["kind"] == "learner", "n"]))
         seeds_text = "/".join(str(n) for n in seeds) if seeds else "0"
         figure.suptitle(
-            f"{TITLES[figure_name]}\nlearners: mean over {seeds_text} seeds with its 95% "
+            f"{title or TITLES[figure_name]}\nlearners: mean over {seeds_text} seeds with its 95% "
             "bootstrap band; horizontal lines: reference rows", fontsize=11.5,
         )
         protocol_entries = dict(sorted(legend["protocols"].items(), reverse=True))

@@ -12,7 +12,10 @@ into ``out``:
   the final stochastic mean, seeds, budget, env steps and wall time per seed), then the
   reference rows; Figure 4 adds an aggregate across the classic domains (a stratified
   bootstrap over env × seed);
-- ``figures/fig1.png`` … ``fig7.png`` for each figure that has results, and
+- ``figures/fig1.png`` … ``fig7.png`` for each figure that has results (with
+  ``experiments_dir``, a user's directory of figures, each of its figures: a section and
+  ``figures/<figure>.png`` titled by its file's ``title``; the claims, the policy maps
+  and Ms. Pac-Man are the paper's figures' and appear only beside one of them), and
   ``figures/policies.png`` when Figure 4's learner cells saved their policies, and
   ``figures/pacman.gif`` (:mod:`pb_bench.reporting.animation`) when Figure 7's did.
 
@@ -64,7 +67,7 @@ from pb_bench.reporting.figures import (
 )
 from pb_bench.reporting.tables import Results, load_results
 from pb_bench.results import FIGURES, FORMAT_VERSION, collect, result_path
-from pb_bench.running.experiments import expand
+from pb_bench.running.experiments import expand, figure_names, figure_title
 from pb_core.files import check_output_directory, check_output_path, write_atomically
 
 LEADERBOARD_NAME = "LEADERBOARD.md"
@@ -130,19 +133,20 @@ def write_report(
     say("judging the paper's claims")
     verdicts = evaluate_claims(rows, results, resamples, seed)
     styles = Styles(rows)
+    titles = report_titles(rows, experiments_dir)
     out.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(dir=out, prefix=STAGING_PREFIX, suffix=".tmp"))
     try:
         figures_dir = staging / FIGURES_DIR
         figures_dir.mkdir()  # a plain mkdir's mode: the folder is renamed into place
-        drawn = [figure for figure in FIGURES if (rows["figure"] == figure).any()]
+        drawn = [figure for figure in titles if (rows["figure"] == figure).any()]
         names = []
         for figure in drawn:
             name = f"{figure}.png"
             say(f"drawing {out / FIGURES_DIR / name} ({drawn.index(figure) + 1} of "
                 f"{len(drawn)} figures)")
             learning_figure(figure, rows[rows["figure"] == figure], results, styles,
-                            figures_dir / name, resamples, seed)
+                            figures_dir / name, resamples, seed, titles[figure])
             names.append(name)
         choices = policy_choices(rows, results)
         if choices:
@@ -157,7 +161,7 @@ def write_report(
         relative = Path(os.path.relpath(Path(results_dir).resolve(), out.resolve())).as_posix()
         text = leaderboard_markdown(
             results, rows, verdicts, relative, bool(choices), resamples, seed, coverage,
-            pacman_caption,
+            pacman_caption, titles,
         )
         write_atomically(staging / LEADERBOARD_NAME,
                          lambda stream: stream.write(text.encode("utf-8")))
@@ -167,6 +171,18 @@ def write_report(
     updated = readme is not None and update_readme(readme, out, rows)
     return Report(out / LEADERBOARD_NAME, tuple(out / FIGURES_DIR / name for name in names),
                   len(results.cells), Path(readme) if updated else None)
+
+
+def report_titles(rows: pd.DataFrame, experiments_dir: str | os.PathLike | None = None
+                  ) -> dict[str, str]:
+    """The report's figures, in order, with their titles: the paper's (:data:`FIGURES`,
+    titled :data:`TITLES`), or those of ``experiments_dir`` (a user's figure titled by its
+    file's ``title``), then any other figure of the results (titled by its name)."""
+    names = FIGURES if experiments_dir is None else figure_names(experiments_dir)
+    titles = {figure: TITLES[figure] if figure in TITLES else figure_title(figure, experiments_dir)
+              for figure in names}
+    titles.update({figure: figure for figure in sorted(set(rows["figure"]) - set(titles))})
+    return titles
 
 
 def _swap_in(staging: Path, out: Path) -> None:
@@ -384,9 +400,15 @@ def leaderboard_markdown(
     seed: int = 0,
     coverage: str | None = None,
     pacman: str | None = None,
+    titles: dict[str, str] | None = None,
 ) -> str:
     """The text of ``LEADERBOARD.md`` (module docstring); ``coverage`` says how many of a
-    profile's cells are done, ``pacman`` is the caption of ``figures/pacman.gif``."""
+    profile's cells are done, ``pacman`` is the caption of ``figures/pacman.gif``,
+    ``titles`` the figures shown (:func:`report_titles`, by default the paper's). The
+    paper's claims, the policies and Ms. Pac-Man are sections of a report that shows a
+    paper's figure (a report of a user's own figures only has none of them)."""
+    titles = report_titles(rows) if titles is None else titles
+    paper = any(figure in FIGURES for figure in titles)
     cells = results.cells
     versions = ", ".join(sorted(set(cells["package_version"])))
     commits = sorted({c[:12] for c in cells["git_commit"] if isinstance(c, str)})
@@ -412,11 +434,11 @@ def leaderboard_markdown(
         *([note] if (note := _tie_rule_note(cells)) else []),
         *([f"## Summary: the classic domains (Figure 4)\n\n{glance}"]
           if (glance := figure4_summary(rows)) else []),
-        _claims_section(verdicts),
+        *([_claims_section(verdicts)] if paper else []),
     ]
-    for figure in FIGURES:
+    for figure, title in titles.items():
         figure_rows = rows[rows["figure"] == figure]
-        parts.append(f"## {TITLES[figure]}\n")
+        parts.append(f"## {title}\n")
         if figure_rows.empty:
             parts.append("Not measured: no result files for this figure.\n")
             continue
@@ -432,8 +454,16 @@ def leaderboard_markdown(
             aggregate = _across_domains(rows, results, resamples, seed)
             if aggregate:
                 parts.append(aggregate)
-        parts.append(f"![{TITLES[figure]}]({FIGURES_DIR}/{figure}.png)\n")
-    parts.append("## Policies\n")
+        parts.append(f"![{title}]({FIGURES_DIR}/{figure}.png)\n")
+    if paper:
+        parts += _paper_sections(policies, pacman)
+    parts.append(_cells_section(rows, results, titles))
+    return "\n".join(parts)
+
+
+def _paper_sections(policies: bool, pacman: str | None) -> list[str]:
+    """The sections of Figure 4's policy maps and Figure 7's game."""
+    parts = ["## Policies\n"]
     if policies:
         parts.append(
             "The greedy action over the state plane of each Figure 4 learner's final policy "
@@ -454,8 +484,7 @@ def leaderboard_markdown(
         parts.append(f"{pacman}\n\n![Ms. Pac-Man's first level]({FIGURES_DIR}/{PACMAN_NAME})\n")
     else:
         parts.append("Not drawn: no Figure 7 learner cell kept its policy.\n")
-    parts.append(_cells_section(rows, results))
-    return "\n".join(parts)
+    return parts
 
 
 def _claims_section(verdicts: list[Verdict]) -> str:
@@ -476,10 +505,10 @@ def _claims_section(verdicts: list[Verdict]) -> str:
     )
 
 
-def _cells_section(rows: pd.DataFrame, results: Results) -> str:
+def _cells_section(rows: pd.DataFrame, results: Results, titles: dict[str, str]) -> str:
     cells = results.cells
     lines = []
-    for figure in FIGURES:
+    for figure in titles:
         part = rows[rows["figure"] == figure]
         if part.empty:
             lines.append([figure, "0", "0", "0", "–"])

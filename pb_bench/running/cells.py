@@ -1,18 +1,22 @@
 """Running one cell of the leaderboard (:mod:`pb_bench.running.experiments`) into its result
 document (:mod:`pb_bench.results` gives the format).
 
-A **learner** cell builds ``agents.LEARNERS[learner](**params)`` (with the cell's
-demonstrations, :mod:`pb_bench.running.demonstrations`), trains it ``iterations`` iterations with
-``seed`` on :func:`pb_bench.running.envs.training_env` under the cell's protocol, and evaluates
-it (:mod:`pb_bench.running.evaluation`) after every ``evaluation.every``-th iteration and after
-the last. Its history is the learner's per-iteration records; its ``env_steps`` the
-training steps (evaluation steps are not counted). A cell of a figure with
-``expected_reward`` also records Figure 5's normalised expected reward per iteration
-(:mod:`pb_bench.running.expected_reward`); one with ``save_policies`` returns the final policy
-(``learner.policy.save``'s JSON text, :mod:`agents.policy`) for the runner to store
-beside the result.
+A **learner** cell builds ``agents.LEARNERS[learner](**params)``, or the user's class of
+a ``module:Class`` learner (:func:`pb_bench.running.user_code.learner_class`), with the
+cell's demonstrations (:mod:`pb_bench.running.demonstrations`), trains it ``iterations``
+iterations with ``seed`` on :func:`pb_bench.running.envs.training_env` under the cell's
+protocol, and evaluates it (:mod:`pb_bench.running.evaluation`;
+:func:`pb_bench.running.user_code.learner_evaluation`) after every ``evaluation.every``-th
+iteration and after the last; a learner whose ``learn`` returns no record per iteration,
+or never calls back with the last, fails the cell with one line. Its history is the
+learner's per-iteration records; its ``env_steps`` the training steps (evaluation steps
+are not counted). A cell of a figure with ``expected_reward`` also records Figure 5's
+normalised expected reward per iteration (:mod:`pb_bench.running.expected_reward`); one
+with ``save_policies`` returns the final policy (``learner.policy.save``'s JSON text,
+:mod:`agents.policy`) for the runner to store beside the result.
 
-A **controller** cell evaluates the reference controller once, at iteration 0; it has
+A **controller** cell evaluates the reference controller (or the user's ``module:callable``,
+:func:`pb_bench.running.user_code.factory_policy`) once, at iteration 0; it has
 one way to play, so its stochastic evaluation is its greedy one. The **optimum** cell
 holds the stored per-start optimum of the classic domain (:mod:`pb_envs.reference`) as
 its greedy evaluation at iteration 0, with no stochastic one.
@@ -36,13 +40,19 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-import agents
 from pb_bench.results import FORMAT_VERSION, config_hash
 from pb_bench.running.demonstrations import resolve_demonstrations
 from pb_bench.running.envs import training_env
-from pb_bench.running.evaluation import controller_policy, evaluate, learner_policy, metric_of
+from pb_bench.running.evaluation import controller_policy, evaluate, metric_of
 from pb_bench.running.expected_reward import normalised_expected_reward
 from pb_bench.running.experiments import Cell
+from pb_bench.running.user_code import (
+    factory_policy,
+    import_attribute,
+    is_spec,
+    learner_class,
+    learner_evaluation,
+)
 from pb_envs.reference import optimal_steps
 
 
@@ -85,7 +95,7 @@ def _run_learner(cell: Cell) -> tuple[dict[str, Any], str | None]:
         params["demonstrations"] = resolve_demonstrations(
             config["demonstrations"], env_id, env_kwargs
         )
-    learner = agents.LEARNERS[config["learner"]](**params)
+    learner = learner_class(config["learner"])(**params)
     expected: list[float] | None = [] if cell.expected_reward else None
     evaluation, iterations = config["evaluation"], config["iterations"]
     evaluations: list[dict[str, Any]] = []
@@ -96,7 +106,7 @@ def _run_learner(cell: Cell) -> tuple[dict[str, Any], str | None]:
         if record.iteration % evaluation["every"] == 0 or record.iteration == iterations:
             evaluations.append({"iteration": record.iteration, **evaluate(
                 env_id, env_kwargs, evaluation["episodes"], evaluation["seed"],
-                learner_policy(trained.policy),
+                learner_evaluation(config["learner"], trained),
             )})
 
     metric, higher = metric_of(env_id)
@@ -105,6 +115,12 @@ def _run_learner(cell: Cell) -> tuple[dict[str, Any], str | None]:
         history = learner.learn(env, iterations, config["seed"], callback=callback)
     finally:
         env.close()
+    if len(history) != iterations or not evaluations or (
+            evaluations[-1]["iteration"] != iterations):
+        raise ValueError(
+            f"invalid learner {config['learner']!r}: learn returned {len(history)} records, "
+            f"expected one per iteration ({iterations}), each passed to the callback"
+        )
     policy = None
     if cell.save_policy:
         with tempfile.TemporaryDirectory() as folder:
@@ -123,10 +139,11 @@ def _run_controller(cell: Cell) -> dict[str, Any]:
     config = cell.config
     env_id, env_kwargs, evaluation = config["env_id"], config["env_kwargs"], config["evaluation"]
     metric, higher = metric_of(env_id)
-    greedy = evaluate(
-        env_id, env_kwargs, evaluation["episodes"], evaluation["seed"],
-        controller_policy(config["controller"], env_id), modes=("greedy",),
-    )["greedy"]
+    name = config["controller"]
+    policy = (factory_policy(name, import_attribute(name)) if is_spec(name)
+              else controller_policy(name, env_id))
+    greedy = evaluate(env_id, env_kwargs, evaluation["episodes"], evaluation["seed"], policy,
+                      modes=("greedy",))["greedy"]
     return {
         "metric": metric, "higher_is_better": higher, "history": [],
         "evaluations": [{"iteration": 0, "greedy": greedy, "stochastic": dict(greedy)}],

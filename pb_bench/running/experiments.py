@@ -6,9 +6,18 @@ dict of JSON values, :data:`pb_bench.results.CELL_KEYS`) holds everything that d
 its numbers, so its hash names its result file (:mod:`pb_bench.results`): a changed
 config is a new cell, computed afresh.
 
-The files ship as package data (``pb_bench/experiments/*.toml``, :data:`SHIPPED`), or
-live in any directory given as ``experiments_dir`` (``pb-bench leaderboard --experiments
-DIR``) that holds the same files.
+The files ship as package data (``pb_bench/experiments/*.toml``, :data:`SHIPPED`: the
+paper's figures, :data:`pb_bench.results.FIGURES`), or live in a directory of the user's
+given as ``experiments_dir`` (``pb-bench leaderboard --experiments DIR``, ``pb-bench
+report --experiments DIR``). Its figures are its ``*.toml`` files but ``leaderboard.toml``
+(:func:`figure_names`: any name of letters, digits, ``_`` and ``-``, such as
+``mine.toml``; at least one); a figure named like one of the paper's (``fig4.toml``) is
+that figure, edited, and the report judges the paper's claims on it. ``leaderboard.toml``
+is optional there: without it the shipped one gives the evaluation seed, the profiles'
+evaluations and the envs' keywords, so a user's rows are evaluated as the paper's.
+The directory is put first on ``sys.path`` when its figures are read, so the
+``module:name`` rows below import the modules beside the TOML files (the current
+directory is importable too).
 
 ``leaderboard.toml``, what every figure shares::
 
@@ -42,7 +51,7 @@ DIR``) that holds the same files.
 
     [[learners]]                    # a learner row (repeatable)
     label = "PolicyBoost (default)"
-    learner = "policyboost"         # a name of agents.LEARNERS
+    learner = "policyboost"         # a name of agents.LEARNERS, or module:Class (below)
     config = "default"              # optional: one of its named configurations
     params = { tree_depth = 50 }    # optional: constructor arguments over the configuration
     envs = ["MountainCar-PB-v0"]
@@ -53,7 +62,8 @@ DIR``) that holds the same files.
 
     [[controllers]]                 # a reference controller row (repeatable)
     label = "Random"
-    controller = "random"           # a name of pb_bench.running.controllers
+    controller = "random"           # a name of pb_bench.running.controllers, or
+                                    # module:callable (below)
     envs = ["MountainCar-PB-v0"]
 
     [optimum]                       # the computed optimum's row (classic domains)
@@ -66,6 +76,40 @@ grid point and the profile's m), so a changed default of ``agents`` changes the 
 ``config`` and ``variant`` (the grid point) say where they came from, ``label`` is the
 row's name. The horizon is always the env's registered one (``protocol.md``).
 
+**A learner of one's own**, ``learner = "module:Class"``, is a class with the learner
+protocol (``agents.base.Learner`` has it; checked when the row is read, each problem
+one line):
+
+- ``Class(**hyperparameters)``: keyword arguments only, among them ``n_trajectories``
+  (m, set by the profile; the row's ``params`` and grid set the others);
+  ``data_arguments``, a class attribute, optionally names those that are data rather
+  than hyperparameters (``demonstrations``, if it takes them);
+- ``get_params()``: the hyperparameters as a dict of JSON values (the cell's ``params``);
+- ``num_envs``: the rows of the vector env (``autoreset_mode`` DISABLED) that ``learn``
+  gets, an int >= 1;
+- ``learn(env, iterations, seed, callback)``: trains, calling ``callback(record, self)``
+  after every iteration, and returns one record per iteration, records like
+  ``agents.base.IterationRecord`` (``agents.base.iteration_record`` builds one from the
+  iteration's sampled trajectories): ``as_dict()`` with at least ``iteration`` (1, 2,
+  ...), ``env_steps`` (so far) and ``mean_metric``, and the attributes ``iteration`` and
+  ``env_steps``; a figure with ``expected_reward`` reads ``self.last_sample`` (the
+  iteration's ``pb_core.trajectory.Trajectory`` list) in the callback;
+- ``act(observations, deterministic=False, rng=None)``: a batch of actions. The greedy
+  evaluation follows ``protocol.md``'s tie rule as far as the bench can: a learner whose
+  ``policy`` has ``greedy(observations, tie_uniforms)`` (an ``agents.policy.Policy``) is
+  evaluated through it, each tie broken by its episode's own uniform; any other gets
+  ``act(..., deterministic=True, rng=...)`` with the evaluation's tie generator
+  (:mod:`pb_bench.running.user_code`, as ``pb-bench evaluate``), and its actions are
+  checked at every step;
+- ``save(path)`` and ``load(path)``, for the user (the bench keeps no policy of such a
+  learner: ``save_policies`` applies to the learners of ``agents.LEARNERS``).
+
+Such a row takes no ``config`` (no named configurations). **A controller of one's own**,
+``controller = "module:callable"``, is a class or factory ``(env, seed=...)`` (``seed``
+passed if it takes one) built on the evaluation env, returning an object with the
+controller protocol's ``act(observations, deterministic=False)`` (``rows`` and ``rng``
+passed if it takes them), its actions checked as a learner's.
+
 Reference rows (controllers, the optimum) are not trained: one cell each, seed 0,
 ``iterations`` and ``n_trajectories`` 0, ``evaluation.every`` 0. A controller is run on
 the profile's held-out evaluation episodes; the optimum's values are the stored
@@ -73,8 +117,8 @@ per-start optimum of :mod:`pb_envs.reference`, whose own starts and seed its
 ``evaluation`` names (``episodes`` = its number of starts, ``seed`` = its seed).
 
 Every problem with a file (unknown keys, unknown learners, configurations, envs or
-controllers, wrong types) is one :class:`ExperimentError` line naming the file, the key
-and what was expected.
+controllers, a ``module:name`` that does not import or lacks the protocol, wrong types) is one
+:class:`ExperimentError` line naming the file, the key and what was expected.
 """
 
 from __future__ import annotations
@@ -83,6 +127,7 @@ import inspect
 import itertools
 import json
 import os
+import sys
 import tomllib
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -96,9 +141,10 @@ import gymnasium as gym
 import agents
 import pb_envs
 from agents.configs import available, named_params
-from pb_bench.results import FIGURES, PROFILES, PROTOCOLS
+from pb_bench.results import FIGURE_NAME, FIGURES, PROFILES, PROTOCOLS
 from pb_bench.running.controllers import controllers_for
 from pb_bench.running.demonstrations import DEMONSTRATION_ENVS
+from pb_bench.running.user_code import import_attribute, is_spec, learner_class
 from pb_core.schema import FieldChecker
 from pb_envs.reference import optimal_steps
 
@@ -130,9 +176,39 @@ def _directory(experiments_dir: str | os.PathLike | None) -> Any:
     if not path.is_dir():
         raise ExperimentError(
             f"invalid experiments directory {str(path)!r}: not a directory (expected one "
-            f"holding leaderboard.toml and {', '.join(f + '.toml' for f in FIGURES)})"
+            "holding figure files <figure>.toml)"
         )
     return path
+
+
+def figure_names(experiments_dir: str | os.PathLike | None = None) -> tuple[str, ...]:
+    """The figures of the shipped files (:data:`pb_bench.results.FIGURES`) or of
+    ``experiments_dir``: its ``*.toml`` files but ``leaderboard.toml``, the paper's names
+    first in their order, then the others sorted."""
+    if experiments_dir is None:
+        return FIGURES
+    folder = _directory(experiments_dir)
+    found = {path.stem for path in folder.glob("*.toml") if path.stem != "leaderboard"}
+    for name in sorted(found):
+        if not FIGURE_NAME.match(name):
+            raise ExperimentError(
+                f"invalid experiments directory {str(folder)!r}: {name + '.toml'!r} is no "
+                "figure's name (expected letters, digits, _ and -, not first)"
+            )
+    if not found:
+        raise ExperimentError(
+            f"invalid experiments directory {str(folder)!r}: no figure files (expected at "
+            "least one <figure>.toml besides leaderboard.toml)"
+        )
+    return (*(f for f in FIGURES if f in found), *sorted(found - set(FIGURES)))
+
+
+def _importable(experiments_dir: str | os.PathLike) -> None:
+    """Put the experiments directory on ``sys.path``: its ``module:name`` rows import
+    from it (the runner's spawned workers get the same path)."""
+    folder = str(Path(experiments_dir).resolve())
+    if folder not in sys.path:
+        sys.path.insert(0, folder)
 
 
 def _read(experiments_dir: str | os.PathLike | None, name: str) -> tuple[str, dict[str, Any]]:
@@ -200,7 +276,11 @@ def _env_kwargs_checked(env_id: str, kwargs_json: str) -> str | None:
 
 def leaderboard_settings(experiments_dir: str | os.PathLike | None = None) -> dict[str, Any]:
     """``leaderboard.toml``, checked: ``{"evaluation_seed": int, "evaluation": {profile:
-    {"every", "episodes"}}, "envs": {env_id: {keyword: value}}}``."""
+    {"every", "episodes"}}, "envs": {env_id: {keyword: value}}}``; the shipped one when
+    ``experiments_dir`` has none."""
+    if experiments_dir is not None and not _directory(experiments_dir).joinpath(
+            "leaderboard.toml").is_file():
+        experiments_dir = None
     where, document = _read(experiments_dir, "leaderboard")
     check = _Checker(where)
     check.keys(document, "", ("evaluation", "profiles"), ("envs",))
@@ -245,6 +325,15 @@ def evaluation_settings(
     return {**settings["evaluation"][profile], "seed": settings["evaluation_seed"]}
 
 
+def figure_title(figure: str, experiments_dir: str | os.PathLike | None = None) -> str:
+    """The ``title`` of the figure's file, checked."""
+    where, document = _read(experiments_dir, figure)
+    check = _Checker(where)
+    check.table(document, "the file", expected="a table")
+    check.present(document, "title", "title")
+    return check.name(document["title"], "title")
+
+
 def _accepts_fixed_start(env_id: str) -> bool:
     creator = gym.envs.registration.load_env_creator(gym.spec(env_id).vector_entry_point)
     return "fixed_start" in inspect.signature(creator).parameters
@@ -258,12 +347,15 @@ def figure_cells(
 ) -> list[Cell]:
     """The cells of ``figure`` under ``profile``, in the file's order (rows, then envs,
     grid points and seeds)."""
-    if figure not in FIGURES:
-        raise ValueError(f"unknown figure {figure!r}: expected one of {', '.join(FIGURES)}")
+    names = figure_names(experiments_dir)
+    if figure not in names:
+        raise ValueError(f"unknown figure {figure!r}: expected one of {', '.join(names)}")
     if profile not in PROFILES:
         raise ValueError(f"unknown profile {profile!r}: expected one of {', '.join(PROFILES)}")
     settings = leaderboard_settings(experiments_dir)
     where, document = _read(experiments_dir, figure)
+    if experiments_dir is not None:
+        _importable(experiments_dir)
     check = _Checker(where)
     check.keys(
         document, "", ("title", "profiles"),
@@ -299,14 +391,16 @@ def figure_cells(
         key = f"controllers[{k}]"
         check.keys(row, key, ("label", "controller", "envs"))
         label = check.name(row["label"], f"{key}.label")
+        name = check.name(row["controller"], f"{key}.controller")
+        if is_spec(name):
+            _check_factory(check, f"{key}.controller", name)
         for env_id in check.envs(row["envs"], f"{key}.envs", pb_envs.ENV_IDS):
             fitting = sorted(controllers_for(env_id))
-            name = check.name(row["controller"], f"{key}.controller")
-            if name not in fitting:
+            if not is_spec(name) and name not in fitting:
                 raise check.fail(
                     f"{key}.controller",
                     f"is {name!r}, which does not fit {env_id}: expected one of "
-                    f"{', '.join(fitting)}",
+                    f"{', '.join(fitting)} or module:callable",
                 )
             cells.append({**base(env_id, "controller", label), "controller": name})
     if "optimum" in document:
@@ -322,9 +416,20 @@ def figure_cells(
             })
     return [
         Cell(config, config["kind"] == "learner" and expected_reward,
-             config["kind"] == "learner" and keep(config))
+             config["kind"] == "learner" and not is_spec(config["learner"]) and keep(config))
         for config in cells
     ]
+
+
+def _check_factory(check: _Checker, key: str, spec: str) -> None:
+    """A controller named ``module:callable``: importable and callable."""
+    try:
+        value = import_attribute(spec)
+    except ValueError as error:
+        raise check.fail(key, f"is {spec!r}, which names no controller: {error}") from None
+    if not callable(value):
+        raise check.fail(key, f"is {spec!r}, a {type(value).__name__}, expected a class or a "
+                         "factory (env, seed) of controllers")
 
 
 def _policies_kept(check: _Checker, table: Any) -> Any:
@@ -403,12 +508,18 @@ def _learner_cells(check: _Checker, key: str, row: Any, budget: dict[str, Any], 
         ("config", "params", "protocol", "grid", "variants", "demonstrations"),
     )
     label = check.name(row["label"], f"{key}.label")
-    name = check.name(row["learner"], f"{key}.learner", sorted(agents.LEARNERS))
-    accepted = set(inspect.signature(agents.LEARNERS[name]).parameters)
+    if is_spec(name := check.name(row["learner"], f"{key}.learner")):
+        try:
+            learner_type = learner_class(name)
+        except ValueError as error:
+            raise check.fail(f"{key}.learner", str(error)) from None
+    else:
+        learner_type = agents.LEARNERS[check.name(name, f"{key}.learner", sorted(agents.LEARNERS))]
+    accepted = set(inspect.signature(learner_type).parameters)
     config = row.get("config")
     if config is not None:
-        check.name(config, f"{key}.config", available(name) or ("(none: it has no named "
-                                                                  "configurations)",))
+        check.name(config, f"{key}.config", (() if is_spec(name) else available(name)) or (
+            "(none: it has no named configurations)",))
     params = row.get("params", {})
     if not isinstance(params, dict):
         raise check.fail(f"{key}.params", f"is {params!r}, expected a table")
@@ -419,7 +530,11 @@ def _learner_cells(check: _Checker, key: str, row: Any, budget: dict[str, Any], 
         if "demonstrations" not in accepted:
             raise check.fail(f"{key}.demonstrations", f"is given, but {name} takes none")
     points = _grid_points(check, key, row)
-    hyperparameters = accepted - set(agents.LEARNERS[name].data_arguments)
+    if "n_trajectories" not in accepted:
+        raise check.fail(f"{key}.learner", f"is {name!r}, whose constructor takes no "
+                         "n_trajectories, expected one (m, the profile's trajectories per "
+                         "iteration)")
+    hyperparameters = accepted - set(getattr(learner_type, "data_arguments", ()))
     for param in (*params, *points[0]):
         if param not in hyperparameters or param == "n_trajectories":
             what = "the profile's" if param == "n_trajectories" else "not a parameter of " + name
@@ -451,10 +566,10 @@ def _learner_cells(check: _Checker, key: str, row: Any, budget: dict[str, Any], 
         for point in points:
             arguments = {**named, **params, **point, "n_trajectories": budget["n_trajectories"]}
             try:
-                learner = agents.LEARNERS[name](**arguments)
+                learner = learner_type(**arguments)
             except (TypeError, ValueError) as error:
                 raise check.fail(key, f"on {env_id} with {point or params}: {error}") from None
-            resolved = json.loads(json.dumps(learner.get_params()))
+            resolved = _resolved_params(check, key, name, learner)
             for seed in range(budget["seeds"]):
                 cells.append({
                     **base(env_id, "learner", label),
@@ -467,16 +582,35 @@ def _learner_cells(check: _Checker, key: str, row: Any, budget: dict[str, Any], 
     return cells
 
 
+def _resolved_params(check: _Checker, key: str, name: str, learner: Any) -> dict[str, Any]:
+    """The learner's ``get_params()`` as JSON values, once its ``num_envs`` is checked."""
+    rows = getattr(learner, "num_envs", None)
+    if not isinstance(rows, int) or isinstance(rows, bool) or rows < 1:
+        raise check.fail(f"{key}.learner", f"is {name!r}, whose num_envs is {rows!r}, expected "
+                         "the rows of its training vector env, an int >= 1")
+    params = learner.get_params()
+    try:
+        resolved = json.loads(json.dumps(params))
+    except (TypeError, ValueError) as error:
+        raise check.fail(f"{key}.learner", f"is {name!r}, whose get_params() is no table of "
+                         f"JSON values ({error})") from None
+    if not isinstance(resolved, dict):
+        raise check.fail(f"{key}.learner", f"is {name!r}, whose get_params() is "
+                         f"{type(params).__name__}, expected a dict")
+    return resolved
+
+
 def expand(
     profile: str,
     only: Sequence[str] | None = None,
     experiments_dir: str | os.PathLike | None = None,
 ) -> list[Cell]:
-    """Every cell of the figures ``only`` (all of :data:`pb_bench.results.FIGURES` when None) under
+    """Every cell of the figures ``only`` (all of :func:`figure_names` when None) under
     ``profile``, figure by figure."""
-    figures = list(FIGURES if only is None else only)
+    names = figure_names(experiments_dir)
+    figures = list(names if only is None else only)
     for figure in figures:
-        if figure not in FIGURES:
-            raise ValueError(f"unknown figure {figure!r}: expected one of {', '.join(FIGURES)}")
+        if figure not in names:
+            raise ValueError(f"unknown figure {figure!r}: expected one of {', '.join(names)}")
     return [cell for figure in dict.fromkeys(figures) for cell in figure_cells(
         figure, profile, experiments_dir)]

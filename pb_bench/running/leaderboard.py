@@ -207,8 +207,9 @@ def default_workers() -> int:
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--profile", required=True, choices=PROFILES,
                         help="smoke: tiny budgets, minutes; paper: the paper's budgets")
-    parser.add_argument("--only", nargs="+", choices=FIGURES, metavar="FIGURE",
-                        help=f"run these figures only ({', '.join(FIGURES)})")
+    parser.add_argument("--only", nargs="+", metavar="FIGURE",
+                        help=f"run these figures only (shipped: {', '.join(FIGURES)}; with "
+                        "--experiments, that directory's)")
     parser.add_argument("--workers", type=int, default=default_workers(), metavar="N",
                         help="worker processes (default: the CPUs available, %(default)s here)")
     parser.add_argument("--executor", choices=EXECUTORS, default="local",
@@ -221,7 +222,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "the paper profile, leaderboard/<profile>/results for the others); an "
                         "existing directory is resumed: its valid results are kept")
     parser.add_argument("--experiments", type=Path, metavar="DIR",
-                        help="a directory of experiment files to use instead of the shipped ones")
+                        help="a directory of your own figures (*.toml; leaderboard.toml "
+                        "optional) to run instead of the shipped ones")
 
 
 class Stopped(BaseException):
