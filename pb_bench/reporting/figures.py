@@ -265,15 +265,17 @@ def _panels(rows: pd.DataFrame, results: Results) -> list[str]:
 
 def learning_figure(figure_name: str, rows: pd.DataFrame, results: Results, styles: Styles,
                     path: str | os.PathLike, resamples: int = stats.DEFAULT_RESAMPLES,
-                    seed: int = 0) -> None:
-    """Figure ``figure_name`` (module docstring) from its leaderboard rows, as a PNG."""
+                    seed: int = 0, title: str | None = None) -> None:
+    """Figure ``figure_name`` (module docstring) from its leaderboard rows, as a PNG, titled
+    ``title`` (default: the paper's figure's, :data:`TITLES`)."""
     with mpl.rc_context(_rc()):
-        save_png(draw_learning_figure(figure_name, rows, results, styles, resamples, seed), path)
+        save_png(draw_learning_figure(figure_name, rows, results, styles, resamples, seed,
+                                      title), path)
 
 
 def draw_learning_figure(figure_name: str, rows: pd.DataFrame, results: Results,
                          styles: Styles, resamples: int = stats.DEFAULT_RESAMPLES,
-                         seed: int = 0) -> Figure:
+                         seed: int = 0, title: str | None = None) -> Figure:
     """The figure :func:`learning_figure` saves."""
     envs = sorted({(env, kw) for env, kw in zip(rows["env_id"], rows["env_kwargs"], strict=True)},
                   key=lambda e: (env_sort_key(e[0]), e[1]))
@@ -300,7 +302,7 @@ def draw_learning_figure(figure_name: str, rows: pd.DataFrame, results: Results,
                 axis.set_title(f"{name} · {PANELS[panel]}")
                 last_row = one_env or p == len(panels) - 1
                 axis.set_xlabel(_x_label(env_rows) if last_row else "")
-        figure.suptitle(f"{TITLES[figure_name]}\n{caption(rows)}", fontsize=11.5)
+        figure.suptitle(f"{title or TITLES[figure_name]}\n{caption(rows)}", fontsize=11.5)
         protocol_entries = dict(sorted(legend["protocols"].items(), reverse=True))
         entries = {**legend["learners"], **protocol_entries, **legend["references"]}
         figure.legend(
